@@ -19,8 +19,15 @@ struct RecoveryRecording {
 };
 
 struct RecoveryWindowOptions {
-  /// t1 [s]. Empty (default): the sample of maximum |theta - final posture|,
-  /// the final posture being the mean over the last `tail_duration_s`.
+  /// t1 [s], the start of the fit window. Empty (default): the sample of
+  /// maximum |theta - final posture| (seed 002), the final posture being the
+  /// mean over the last `tail_duration_s`. When the end of the external
+  /// perturbation is known (perturbation device, force sensor), giving it
+  /// here fits from when eq. (3) holds again with the fast modes still in
+  /// the data: the Cramer-Rao SD of tau at 0.02 deg falls from 4.2 to
+  /// 1.1 ms at tau = 0.15 s and from 400 to 5.8 ms at 0.10 s
+  /// (docs/recovery.md, "Window start"). It cannot be detected from theta
+  /// alone (a smooth push leaves no mark in theta at its end).
   std::optional<double> max_excursion_time_s;
   /// t_p [s]: fit window length after t1. Default 10 s (seed 002).
   double fit_duration_s = 10.0;
@@ -51,7 +58,7 @@ struct RecoveryWindowOptions {
 
 struct RecoveryWindow {
   double sample_period_s = 0.0;
-  double t1_s = 0.0;  ///< maximum excursion (start of the fit window)
+  double t1_s = 0.0;  ///< start of the fit window (maximum excursion unless given)
   double t2_s = 0.0;  ///< start of the calibration window
   double t3_s = 0.0;  ///< end of the calibration window
   double fit_end_s = 0.0;  ///< t1 + t_p

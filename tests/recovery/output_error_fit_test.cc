@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -91,25 +92,54 @@ TEST(OutputErrorFitTest, NoiseFreeRecoversParametersExactly) {
       EXPECT_LT(f.rms_rad, 1e-6);
       EXPECT_LE(f.final_cost, f.initial_cost);
     }
+    // Window from the end of the push (t1 given): eq. (3) holds from there,
+    // the history is the smoothed push phase (SG bias ~1e-7 rad); the same
+    // tolerances hold.
+    RecoveryFitOptions from_push_end;
+    from_push_end.window.max_excursion_time_s = 0.3;
+    const RecoveryFit g = FitRecovery(r, trial.a, from_push_end);
+    EXPECT_NEAR(g.tau_s, tau, 2e-4) << g.BriefReport();
+    EXPECT_NEAR(g.p, trial.p, 0.005 * trial.p) << g.BriefReport();
+    EXPECT_NEAR(g.d, trial.d, 0.005 * trial.d) << g.BriefReport();
+    EXPECT_LT(g.output_error.rms_rad, 1e-6);
   }
 }
 
 // Issue 3 acceptance: tau in {0.10, 0.15, 0.20} s, (p, d) near the paper's
 // means (5.4, 3.6), a of seed 002 subjects, 120 Hz, 0.02 deg white tilt
-// noise: tau within 5 ms, p and d within 5 %, on every seed.
+// noise: tau within 5 ms, p and d within 5 %, on every seed. The issue lets
+// the caller give t1 ("detect t1 (maximum excursion) unless given"):
+// `window_start_s` empty detects it (the paper's protocol), kPushEnd gives
+// the end of the synthetic push, from when eq. (3) holds again.
 struct NoisyCase {
   double tau, p, d, mass, height;
 };
-void ExpectAcceptance(const NoisyCase& c, std::initializer_list<std::uint64_t> seeds) {
+constexpr double kPushEnd = 0.3;  // SyntheticTrial::push_duration_s, push at t = 0
+
+SyntheticTrial TrialOf(const NoisyCase& c, std::uint64_t seed) {
+  SyntheticTrial trial;
+  trial.a = SubjectA(c.mass, c.height);
+  trial.tau = c.tau;
+  trial.p = c.p;
+  trial.d = c.d;
+  trial.seed = seed;
+  return trial;
+}
+
+RecoveryFitOptions StartAt(std::optional<double> window_start_s) {
+  RecoveryFitOptions o;
+  o.window.max_excursion_time_s = window_start_s;
+  return o;
+}
+
+void ExpectAcceptance(const NoisyCase& c, std::initializer_list<std::uint64_t> seeds,
+                      std::optional<double> window_start_s = std::nullopt) {
   for (std::uint64_t seed : seeds) {
-    SyntheticTrial trial;
-    trial.a = SubjectA(c.mass, c.height);
-    trial.tau = c.tau;
-    trial.p = c.p;
-    trial.d = c.d;
-    trial.seed = seed;
-    const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a);
+    const SyntheticTrial trial = TrialOf(c, seed);
+    const RecoveryFit fit =
+        FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(window_start_s));
     ASSERT_EQ(fit.refinement_method, RecoveryRefinement::kOutputError);
+    ASSERT_EQ(fit.window.t1_detected, !window_start_s.has_value());
     EXPECT_NEAR(fit.tau_s, c.tau, 0.005) << "seed " << seed << ": " << fit.BriefReport();
     EXPECT_NEAR(fit.p, c.p, 0.05 * c.p) << "seed " << seed << ": " << fit.BriefReport();
     EXPECT_NEAR(fit.d, c.d, 0.05 * c.d) << "seed " << seed << ": " << fit.BriefReport();
@@ -120,34 +150,49 @@ void ExpectAcceptance(const NoisyCase& c, std::initializer_list<std::uint64_t> s
   }
 }
 
+const NoisyCase kTau010{0.10, 5.4, 3.6, 95, 1.92}, kTau010Low{0.10, 4.8, 3.2, 62, 1.84};
+const NoisyCase kTau015{0.15, 5.4, 3.6, 77, 1.76}, kTau015High{0.15, 6.0, 3.9, 83, 1.78};
+const NoisyCase kTau020{0.20, 5.4, 3.6, 50, 1.61}, kTau020Low{0.20, 5.0, 3.4, 70, 1.73};
+
+// t1 = maximum excursion (the paper's protocol): met at tau = 0.20 s.
 TEST(OutputErrorAcceptance, Tau020) {
-  ExpectAcceptance({0.20, 5.4, 3.6, 50, 1.61}, {1, 2, 3, 4, 5});
-  ExpectAcceptance({0.20, 5.0, 3.4, 70, 1.73}, {1, 2, 3, 4, 5});
+  ExpectAcceptance(kTau020, {1, 2, 3, 4, 5});
+  ExpectAcceptance(kTau020Low, {1, 2, 3, 4, 5});
 }
 
-// KNOWN GAP (docs/recovery.md). These are the acceptance exactly as
-// stated; they FAIL and are disabled so that the suite stays green. Run
-// with --gtest_also_run_disabled_tests. Measured over seeds 1-8:
-// tau = 0.15: worst |tau error| 7.9 ms, p 8.4 % (mean tau error -1.4 ms);
-// tau = 0.10: worst 176 ms. Test DelayInformationLimit shows why.
-TEST(OutputErrorAcceptance, DISABLED_Tau015) {
-  ExpectAcceptance({0.15, 5.4, 3.6, 77, 1.76}, {1, 2, 3, 4, 5});
+// t1 given at the end of the push: the acceptance as stated, met at 0.15
+// and 0.20 s (measured over seeds 1-8, bench tool recovery_fit_start_study:
+// worst tau error 1.96 ms, p 1.1 %, d 0.6 %; Cramer-Rao SD of tau <= 1.12 ms).
+TEST(OutputErrorAcceptance, FromPushEndTau015) {
+  ExpectAcceptance(kTau015, {1, 2, 3, 4, 5}, kPushEnd);
+  ExpectAcceptance(kTau015High, {1, 2, 3, 4, 5}, kPushEnd);
 }
-TEST(OutputErrorAcceptance, DISABLED_Tau010) {
-  ExpectAcceptance({0.10, 5.4, 3.6, 95, 1.92}, {1, 2, 3, 4, 5});
+TEST(OutputErrorAcceptance, FromPushEndTau020) {
+  ExpectAcceptance(kTau020, {1, 2, 3, 4, 5}, kPushEnd);
+  ExpectAcceptance(kTau020Low, {1, 2, 3, 4, 5}, kPushEnd);
 }
 
-// What does pass at tau = 0.15 s: no bias (mean tau error within 5 ms over
-// 5 seeds; measured -1.4 ms) and far smaller errors than the eq. (11) sweep
-// it starts from (sweep: mean |error| ~20 ms, measured).
+// KNOWN GAP (docs/recovery.md): tau = 0.10 s per recording. These are the
+// acceptance exactly as stated; they FAIL and are disabled so that the suite
+// stays green (run with --gtest_also_run_disabled_tests). No unbiased
+// estimator can meet it on every seed: the Cramer-Rao SD of tau is 400 ms
+// from the maximum excursion and 5.8 ms even from the push end
+// (DelayInformationLimit). Measured over seeds 1-8: worst 175 ms (t1 = max
+// excursion), 8.2 ms (push end, 5 of 8 seeds met).
+TEST(OutputErrorAcceptance, DISABLED_Tau010) { ExpectAcceptance(kTau010, {1, 2, 3, 4, 5}); }
+TEST(OutputErrorAcceptance, DISABLED_FromPushEndTau010) {
+  ExpectAcceptance(kTau010, {1, 2, 3, 4, 5}, kPushEnd);
+}
+
+// What does pass at tau = 0.15 s from the maximum excursion: no bias (mean
+// tau error within 5 ms over 5 seeds; measured -1.4 ms) and far smaller
+// errors than the eq. (11) sweep it starts from (sweep: mean |error| ~20 ms,
+// measured).
 TEST(OutputErrorAcceptance, Tau015UnbiasedAndBetterThanSweep) {
   double mean_error = 0.0, oe_abs = 0.0, sweep_abs = 0.0;
   const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
   for (std::uint64_t seed : seeds) {
-    SyntheticTrial trial;
-    trial.a = SubjectA(77, 1.76);
-    trial.tau = 0.15;
-    trial.seed = seed;
+    const SyntheticTrial trial = TrialOf(kTau015, seed);
     const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a);
     mean_error += (fit.tau_s - trial.tau) / static_cast<double>(seeds.size());
     oe_abs += std::abs(fit.tau_s - trial.tau);
@@ -157,33 +202,35 @@ TEST(OutputErrorAcceptance, Tau015UnbiasedAndBetterThanSweep) {
   EXPECT_LT(oe_abs, 0.5 * sweep_abs);
 }
 
-// Why tau = 0.10 s fails: the Cramer-Rao bound. With white noise of SD s the
-// covariance of any unbiased estimate of (p, d, tau) is at least
-// s^2 (J^T J)^-1, J the Jacobian of the projected simulation (x0, v0, delta
-// eliminated) at the truth, here by central differences. The window after
-// the maximum excursion is dominated by the rightmost root pair (two
-// numbers for three parameters), so at tau = 0.10 s the bound on tau is far
-// above 5 ms (measured 57 ms with the history-continuous initial state,
-// 685 ms with the free one), while at 0.20 s it is below 1.5 ms.
-double DelayCramerRaoSd(double tau, double mass, double height) {
-  SyntheticTrial trial;
-  trial.a = SubjectA(mass, height);
-  trial.tau = tau;
+// The Cramer-Rao bound. With white noise of SD s the covariance of any
+// unbiased estimate of (p, d, tau) is at least s^2 (J^T J)^-1, J the
+// Jacobian of the projected simulation (x0, v0, delta eliminated) at the
+// truth, here by central differences on a noise-free recording. The
+// simulation step is 1 ms, not the fit's 1/120 s: 0.10, 0.15 and 0.20 s are
+// multiples of 1/120 s, where the step count tau / step changes, and the
+// O(1e-7 rad) jump of the discretization error over the 2e-5 s difference
+// corrupts J (at 1/120 s the tau = 0.10 s push-end bound came out 1.5 ms
+// instead of 5.8 ms; at 1 ms it is the same for tau steps 1e-5..1e-3 s).
+double DelayCramerRaoSd(const NoisyCase& c, std::optional<double> window_start_s) {
+  SyntheticTrial trial = TrialOf(c, 1);
   trial.noise_sd_rad = 0.0;
   const RecoveryRecording r = MakeSyntheticRecovery(trial);
-  const Prepared s = Prepare(r, trial.a);
-  const double x[3] = {trial.p, trial.d, tau};
+  const RecoveryFitOptions fo = StartAt(window_start_s);
+  const PreparedRecovery s =
+      PrepareRecovery(r, DetectRecoveryWindow(r, fo.window), fo.differentiator);
+  OutputErrorFitOptions o;
+  o.max_step_s = 1e-3;
+  const double x[3] = {trial.p, trial.d, trial.tau};
   const double step[3] = {1e-3, 1e-3, 1e-5};
   Eigen::MatrixXd jacobian;
   for (int i = 0; i < 3; ++i) {
     double plus[3] = {x[0], x[1], x[2]}, minus[3] = {x[0], x[1], x[2]};
     plus[i] += step[i];
     minus[i] -= step[i];
-    const OutputErrorFitOptions o;
     const Eigen::VectorXd a =
-        SimulateOutputErrorWindow(s.prepared, trial.a, plus[0], plus[1], plus[2], o);
+        SimulateOutputErrorWindow(s, trial.a, plus[0], plus[1], plus[2], o);
     const Eigen::VectorXd b =
-        SimulateOutputErrorWindow(s.prepared, trial.a, minus[0], minus[1], minus[2], o);
+        SimulateOutputErrorWindow(s, trial.a, minus[0], minus[1], minus[2], o);
     if (i == 0) jacobian.resize(a.size(), 3);
     jacobian.col(i) = (a - b) / (2.0 * step[i]);
   }
@@ -193,9 +240,57 @@ double DelayCramerRaoSd(double tau, double mass, double height) {
   return std::sqrt(covariance(2, 2));
 }
 
+// From the maximum excursion the window is a decaying oscillation dominated
+// by the rightmost root pair (two numbers for three parameters): at
+// tau = 0.10 s the bound is far above 5 ms (measured 402 ms), at 0.20 s
+// below 1.5 ms (0.78). From the push end the fast modes are still in the
+// data: 1.12 ms at 0.15 s, 0.45 ms at 0.20 s, below the 5 ms / 3 that "every
+// seed" needs, but 5.8 ms at 0.10 s, so no per-trial estimator meets the
+// acceptance there (measured window starts 3-12 samples later are worse).
 TEST(OutputErrorFitTest, DelayInformationLimit) {
-  EXPECT_GT(DelayCramerRaoSd(0.10, 95, 1.92), 0.02);
-  EXPECT_LT(DelayCramerRaoSd(0.20, 50, 1.61), 0.0015);
+  EXPECT_GT(DelayCramerRaoSd(kTau010, std::nullopt), 0.1);
+  EXPECT_LT(DelayCramerRaoSd(kTau020, std::nullopt), 0.0015);
+  const double push_end_010 = DelayCramerRaoSd(kTau010, kPushEnd);
+  EXPECT_GT(push_end_010, 0.005 / 3.0);
+  EXPECT_LT(push_end_010, 0.02);
+  EXPECT_LT(DelayCramerRaoSd(kTau015, kPushEnd), 0.005 / 3.0);
+  EXPECT_LT(DelayCramerRaoSd(kTau020, kPushEnd), 0.005 / 3.0);
+}
+
+// At tau = 0.10 s from the push end the fit is efficient: the RMS tau error
+// over seeds 1-8 is the Cramer-Rao SD (a chi distribution with 8 degrees of
+// freedom: 95 % of RMS / SD ratios lie in [0.52, 1.41]; measured 0.90 and
+// 0.86). Hence a subject's mean over 20 trials (SummarizeSubject's mean tau;
+// for equally informative trials a joint fit with one shared tau has the
+// same bound, SD / sqrt(20) = 1.3 / 2.0 ms) meets the +-5 ms: measured
+// worst over 8 simulated subjects 3.0 / 4.3 ms.
+TEST(OutputErrorAcceptance, FromPushEndTau010EfficientAndSubjectMeanWithin5ms) {
+  for (const NoisyCase& c : {kTau010, kTau010Low}) {
+    const double bound = DelayCramerRaoSd(c, kPushEnd);
+    double mean_square = 0.0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const SyntheticTrial trial = TrialOf(c, seed);
+      const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(kPushEnd));
+      mean_square += std::pow(fit.tau_s - c.tau, 2) / 8.0;
+    }
+    const double ratio = std::sqrt(mean_square) / bound;
+    EXPECT_GT(ratio, 0.5) << "tau " << c.tau << " p " << c.p;
+    EXPECT_LT(ratio, 1.5) << "tau " << c.tau << " p " << c.p;
+
+    double tau = 0.0, p = 0.0, d = 0.0;
+    constexpr int kTrials = 20;
+    for (int k = 0; k < kTrials; ++k) {
+      SyntheticTrial trial = TrialOf(c, 1000 + static_cast<std::uint64_t>(k));
+      trial.push_direction = k % 2 == 0 ? 1.0 : -1.0;
+      const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(kPushEnd));
+      tau += fit.tau_s / kTrials;
+      p += fit.p / kTrials;
+      d += fit.d / kTrials;
+    }
+    EXPECT_NEAR(tau, c.tau, 0.005) << "p " << c.p;
+    EXPECT_NEAR(p, c.p, 0.05 * c.p);
+    EXPECT_NEAR(d, c.d, 0.05 * c.d);
+  }
 }
 
 TEST(OutputErrorFitTest, InvalidInputsNameTheField) {
