@@ -26,7 +26,10 @@
 // The DDE is integrated by the method of steps with RK4 on a step dividing
 // tau (breaking points t1 + k tau on nodes; delayed values by cubic Hermite
 // interpolation of the stored (x, x', x'') nodes, as in dde_simulator.h), so
-// J is smooth in tau.
+// J is smooth in tau except where the step count changes, at tau = k
+// max_step_s (jumps of ~1e-7 rad in theta_sim, far below tilt noise; a
+// Cramer-Rao Jacobian by differences must not straddle them: use a finer
+// step there, docs/recovery.md).
 #pragma once
 
 #include <string>
