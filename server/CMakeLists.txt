@@ -21,7 +21,8 @@ add_library(bid_server_service STATIC
   service/control_adapter.cc
   service/delay_adapter.cc
   service/recovery_adapter.cc
-  service/strategy_adapter.cc)
+  service/strategy_adapter.cc
+  service/strategy_fit_adapter.cc)
 target_link_libraries(bid_server_service PUBLIC bid_proto bid_storage bid_common)
 # Modules whose adapters are wired; the others are compiled out until their
 # adapter lands (so a half-written module never breaks the server build).

@@ -18,7 +18,10 @@ std::vector<MethodSpec> ControlMethods();
 std::vector<MethodSpec> DelayMethods();
 /// FitDelayedPd (core/recovery + core/delay).
 std::vector<MethodSpec> RecoveryMethods();
-/// AnalyzeStrategies (core/strategy).
+/// AnalyzeStrategies and, via StrategyFitMethods, FitStrategyObjectives
+/// (core/strategy).
 std::vector<MethodSpec> StrategyMethods();
+/// FitStrategyObjectives (core/strategy), appended by StrategyMethods.
+std::vector<MethodSpec> StrategyFitMethods();
 
 }  // namespace balance::server

@@ -83,6 +83,11 @@ class GrpcTransport::Impl final : public balance::v1::BalanceService::Service {
       balance::v1::AnalyzeStrategiesResponse* resp) override {
     return Unary("AnalyzeStrategies", c, req, resp);
   }
+  grpc::Status FitStrategyObjectives(
+      grpc::ServerContext* c, const balance::v1::FitStrategyObjectivesRequest* req,
+      balance::v1::FitStrategyObjectivesResponse* resp) override {
+    return Unary("FitStrategyObjectives", c, req, resp);
+  }
 
   grpc::Status ScoreCohort(
       grpc::ServerContext* c,

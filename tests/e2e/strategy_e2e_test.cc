@@ -1,0 +1,480 @@
+// Kuo 1995 over the API beyond the gains: joint torques (eqs. 11-13), the
+// steady-state Kalman-Bucy estimator (App. A.B) and the (mu, sigma) fit
+// (Sec. IV-E) - on both transports with byte-identical answers (the cache is
+// bypassed so that each transport computes), each checked against an
+// independent relation, and every error naming its field path.
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "core/strategy/gains.h"
+#include "core/strategy/joint_torques.h"
+#include "core/strategy/response.h"
+#include "core/strategy/strategy_space.h"
+#include "server/service/validation.h"
+#include "server/transport/json_codec.h"
+#include "tests/e2e/both_transports_fixture.h"
+#include "tests/e2e/test_server.h"
+
+namespace balance::e2e {
+namespace {
+
+using Stub = balance::v1::BalanceService::Stub;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr double kDegree = M_PI / 180.0;
+constexpr const char* kAnalyze = "/v1:analyzeStrategies";
+constexpr const char* kFit = "/v1:fitStrategyObjectives";
+
+Eigen::MatrixXd Mat(const balance::v1::Matrix& m) {
+  return Eigen::Map<const RowMatrix>(m.data().data(), m.rows(), m.cols());
+}
+
+balance::v1::Matrix Msg(const Eigen::MatrixXd& e) {
+  balance::v1::Matrix m;
+  server::FromEigen(e, &m);
+  return m;
+}
+
+// Strategy basis b of eq. (4), typed from the paper (not taken from core).
+Eigen::Matrix<double, 3, 2> PaperBasis() {
+  Eigen::Matrix<double, 3, 2> b;
+  b << 1.0, -7.7, 0.0, 0.0, 0.0, 24.5;
+  return b;
+}
+
+// A linearized three-link body (shank, thigh, HAT) about upright, derived in
+// the test from segment data of a plausible 73 kg adult: absolute segment
+// angles phi = L theta, kinetic energy from the COM positions, gravity
+// stiffness G_kk = g (m_k c_k + l_k sum_{i>k} m_i), torques mapped by S.
+// The checks below are relations that hold for any invertible body, so
+// these numbers are a fixture, not a reference.
+struct Body {
+  Eigen::Matrix<double, 6, 6> A_m;
+  Eigen::Matrix<double, 6, 3> B_m;
+};
+Body MakeBody() {
+  const double g = 9.81;
+  const Eigen::Vector3d m(7.0, 16.0, 50.0), l(0.45, 0.45, 0.8), c(0.25, 0.2, 0.3),
+      J(0.12, 0.3, 3.0);
+  Eigen::Matrix3d M = J.asDiagonal();
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    for (int k = 0; k < i; ++k) a(k) = l(k);
+    a(i) = c(i);
+    M += m(i) * a * a.transpose();
+    for (int k = 0; k <= i; ++k) G(k, k) += g * m(i) * a(k);
+  }
+  Eigen::Matrix3d L;  // absolute segment angles from joint angles
+  L << 1, 0, 0, 1, 1, 0, 1, 1, 1;
+  Eigen::Matrix3d S;  // generalized forces from joint torques
+  S << 1, -1, 0, 0, 1, -1, 0, 0, 1;
+  const Eigen::Matrix3d Minv = (M * L).inverse();
+  Body body;
+  body.A_m.setZero();
+  body.A_m.topRightCorner<3, 3>().setIdentity();
+  body.A_m.bottomLeftCorner<3, 3>() = Minv * G * L;
+  body.B_m.setZero();
+  body.B_m.bottomRows<3>() = Minv * S;
+  return body;
+}
+
+class StrategyE2e : public BothTransportsTest {
+ protected:
+  void SetUp() override {
+    BothTransportsTest::SetUp();
+    if (!Available("AnalyzeStrategies") || !Available("FitStrategyObjectives")) {
+      GTEST_SKIP() << "core/strategy not in this build";
+    }
+  }
+
+  // Expects INVALID_ARGUMENT (HTTP 400) whose first violation is `field`,
+  // on both transports.
+  template <class Req, class Resp>
+  void ExpectFieldError(grpc::Status (Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
+                        const std::string& route, const Req& request, const std::string& field) {
+    SCOPED_TRACE(route + " " + field);
+    grpc::ClientContext ctx;
+    Resp out;
+    const grpc::Status gs = (stub_.get()->*method)(&ctx, request, &out);
+    EXPECT_EQ(gs.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << gs.error_message();
+    const auto gv = GrpcFieldViolations(gs);
+    ASSERT_FALSE(gv.empty()) << gs.error_message();
+    EXPECT_EQ(gv[0].first, field) << gv[0].second;
+    auto res = rest_->Post(route, server::EncodeJson(request), "application/json");
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << res->body.substr(0, 400);
+    EXPECT_EQ(RestErrorStatus(res->body), "INVALID_ARGUMENT");
+    const auto rv = RestFieldViolations(res->body);
+    ASSERT_FALSE(rv.empty());
+    EXPECT_EQ(rv[0].first, field);
+  }
+};
+
+balance::v1::AnalyzeStrategiesRequest Analysis(double mu, double sigma, double dt) {
+  balance::v1::AnalyzeStrategiesRequest r;
+  r.set_mu(mu);
+  r.set_sigma(sigma);
+  r.add_initial_angles_rad(5 * kDegree);  // theta_0 of Figs. 7-8
+  r.add_initial_angles_rad(10 * kDegree);
+  r.set_duration_s(3.0);
+  r.set_sample_period_s(dt);
+  r.mutable_options()->set_bypass_cache(true);  // each transport computes
+  return r;
+}
+
+balance::v1::AnalyzeStrategiesRequest WithTorques(balance::v1::AnalyzeStrategiesRequest r) {
+  const Body body = MakeBody();
+  r.set_include_joint_torques(true);
+  *r.mutable_body_model()->mutable_state_matrix() = Msg(body.A_m);
+  *r.mutable_body_model()->mutable_input_matrix() = Msg(body.B_m);
+  return r;
+}
+
+// Ankle angle, hip angle and trunk angular rate (= ankle + hip rates)
+// sensors; process noise on both accelerations.
+balance::v1::KalmanEstimatorRequest Sensors() {
+  Eigen::MatrixXd C(3, 4);
+  C << 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1;
+  Eigen::Matrix4d W = Eigen::Matrix4d::Zero();
+  W.bottomRightCorner<2, 2>() << 0.5, 0.1, 0.1, 2.0;
+  const Eigen::Matrix3d V = Eigen::Vector3d(1e-4, 2e-4, 1e-3).asDiagonal();
+  balance::v1::KalmanEstimatorRequest e;
+  *e.mutable_output_matrix() = Msg(C);
+  *e.mutable_process_noise_psd() = Msg(W);
+  *e.mutable_sensor_noise_psd() = Msg(V);
+  return e;
+}
+
+TEST_F(StrategyE2e, JointTorquesMoveTheBodyAlongTheResponseWithTheKneeStraight) {
+  const double mu = 0.99, sigma = 2.0, h = 0.001;
+  const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, WithTorques(Analysis(mu, sigma, h)));
+  const Body body = MakeBody();
+  const Eigen::MatrixXd K_r = Mat(out.gain());
+  ASSERT_EQ(K_r.rows(), 2);
+  ASSERT_EQ(K_r.cols(), 4);
+  const auto& rec = out.joint_torques();
+  ASSERT_EQ(rec.channel_count(), 3u);
+  ASSERT_EQ(rec.channel_names_size(), 3);
+  EXPECT_EQ(rec.channel_names(0), "T_ank");
+  EXPECT_EQ(rec.channel_names(1), "T_kne");
+  EXPECT_EQ(rec.channel_names(2), "T_hip");
+  EXPECT_EQ(rec.channel_units(0), "N*m");
+  EXPECT_EQ(rec.sample_period_s(), h);
+  ASSERT_EQ(rec.trials_size(), 1);
+  ASSERT_EQ(out.response().trials_size(), 1);
+  const Eigen::MatrixXd T = server::TrialMatrix(rec, 0);
+  const Eigen::MatrixXd theta = server::TrialMatrix(out.response(), 0);
+  ASSERT_EQ(T.rows(), theta.rows());
+  ASSERT_GT(T.rows(), 100);
+  const double T_peak = T.cwiseAbs().maxCoeff();
+  ASSERT_GT(T_peak, 1.0);  // N*m: tens of N*m for a 73 kg body at 5-10 deg
+
+  // 1. G against eq. (13) rebuilt in the test from the paper's b (eq. 4):
+  // G = B_m2^-1 (b K_r^(3) + A_m2), K_r^(3) = K_r with zero knee columns.
+  Eigen::Matrix<double, 2, 6> K3 = Eigen::Matrix<double, 2, 6>::Zero();
+  K3.col(0) = K_r.col(0);
+  K3.col(2) = K_r.col(1);
+  K3.col(3) = K_r.col(2);
+  K3.col(5) = K_r.col(3);
+  const Eigen::Matrix3d B_m2 = body.B_m.bottomRows<3>();
+  const Eigen::Matrix<double, 3, 6> G_expected =
+      B_m2.lu().solve(PaperBasis() * K3 + body.A_m.bottomRows<3>());
+  const Eigen::MatrixXd G = Mat(out.torque_feedback());
+  ASSERT_EQ(G.rows(), 3);
+  ASSERT_EQ(G.cols(), 6);
+  // Both sides are one 3x3 solve of the same well-conditioned matrices:
+  // agreement to rounding (1e-12 relative).
+  EXPECT_LT((G - G_expected).norm(), 1e-12 * G_expected.norm());
+
+  // 2. Same torques as core JointTorqueTrajectory called here on core's own
+  // response (same algorithm; the server is built -O2, this test -O0, so
+  // allow rounding: 1e-9 of the peak).
+  const strategy::StrategySpace space = strategy::MakeStrategySpace();
+  const strategy::StrategyGains g = strategy::ComputeStrategyGains(space, mu, sigma);
+  EXPECT_LT((g.K_r - K_r).norm(), 1e-12 * K_r.norm());
+  strategy::ResponseOptions ro;
+  ro.duration = 3.0;
+  ro.time_step = h;
+  const strategy::Response resp = strategy::SimulateResponse(
+      space, g.K_r, Eigen::Vector2d(5 * kDegree, 10 * kDegree), Eigen::Vector2d(-0.98, -0.23), ro);
+  strategy::ThreeLinkModel model{body.A_m, body.B_m};
+  const Eigen::MatrixXd T_core = strategy::JointTorqueTrajectory(model, space, g.K_r, resp.states);
+  ASSERT_EQ(T_core.rows(), T.rows());
+  EXPECT_LT((T_core - T).cwiseAbs().maxCoeff(), 1e-9 * T_peak);
+
+  // 3. Inverse dynamics from the returned angles alone (independent of K_r
+  // and of G): central differences give theta', theta'' and eq. (11) gives
+  // the torques that produce them, u = B_m2^-1 (theta''(3) - A_m2 x_m),
+  // with the knee at rest. The response is a sum of modes e^{lambda t}, so
+  // the O(h^2) difference error is ~ (|lambda|_max h)^2 / 6 of the signal;
+  // with |lambda|_max < 5 s^-1 here (checked; 2.5 s^-1) and h = 1 ms that
+  // is < 4e-6 of the peak torque; rounding in the second difference is
+  // eps |theta| / h^2 ~ 1e-10 rad/s^2. Measured 1e-7; tolerance 1e-5.
+  const Eigen::Matrix4d A_cl = space.A_r - space.B_r * K_r;
+  EXPECT_LT(A_cl.eigenvalues().cwiseAbs().maxCoeff(), 5.0);
+  double worst = 0.0;
+  for (Eigen::Index k = 1; k + 1 < theta.rows(); ++k) {
+    const Eigen::Vector2d rate = (theta.row(k + 1) - theta.row(k - 1)).transpose() / (2 * h);
+    const Eigen::Vector2d acc =
+        (theta.row(k + 1) - 2 * theta.row(k) + theta.row(k - 1)).transpose() / (h * h);
+    Eigen::Matrix<double, 6, 1> x_m;
+    x_m << theta(k, 0), 0.0, theta(k, 1), rate(0), 0.0, rate(1);
+    const Eigen::Vector3d acc3(acc(0), 0.0, acc(1));
+    const Eigen::Vector3d u = B_m2.lu().solve(acc3 - body.A_m.bottomRows<3>() * x_m);
+    worst = std::max(worst, (u - T.row(k).transpose()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-5 * T_peak);
+
+  // 4. Physics (Newton on the body): the full 6-state model of eq. (11)
+  // under u_m = -G x_m, from the released posture, keeps the knee straight
+  // and follows the returned ankle-hip response (exact propagation with
+  // expm on both sides: 1e-10 rad).
+  const Eigen::Matrix<double, 6, 6> A_full = body.A_m - body.B_m * G;
+  Eigen::Matrix<double, 6, 1> x0;
+  x0 << 5 * kDegree, 0, 10 * kDegree, 0, 0, 0;
+  for (Eigen::Index k : {Eigen::Index{0}, Eigen::Index{250}, Eigen::Index{1000},
+                         Eigen::Index{2500}}) {
+    ASSERT_LT(k, theta.rows());
+    const Eigen::Matrix<double, 6, 1> x = (A_full * (k * h)).exp() * x0;
+    EXPECT_NEAR(x(1), 0.0, 1e-10) << k;  // knee angle
+    EXPECT_NEAR(x(4), 0.0, 1e-10) << k;  // knee rate
+    EXPECT_NEAR(x(0), theta(k, 0), 1e-10) << k;
+    EXPECT_NEAR(x(2), theta(k, 1), 1e-10) << k;
+  }
+}
+
+TEST_F(StrategyE2e, KalmanEstimatorSolvesTheFilterRiccatiEquation) {
+  auto request = Analysis(0.99, 1.0, 0.005);
+  request.clear_initial_angles_rad();  // the estimator needs no response
+  *request.mutable_estimator() = Sensors();
+  const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, request);
+  ASSERT_TRUE(out.has_estimator());
+  const auto& e = out.estimator();
+  const Eigen::MatrixXd A = Mat(e.state_matrix()), B = Mat(e.input_matrix());
+  const Eigen::MatrixXd C = Mat(request.estimator().output_matrix());
+  const Eigen::MatrixXd W = Mat(request.estimator().process_noise_psd());
+  const Eigen::MatrixXd V = Mat(request.estimator().sensor_noise_psd());
+  // The model the server used is eq. (8) with the paper's b: A_r = [0 I; 0 0],
+  // B_r = [0; B_r2], B_r2 = ankle and hip rows of b (eq. 10).
+  Eigen::Matrix4d A_r = Eigen::Matrix4d::Zero();
+  A_r.topRightCorner<2, 2>().setIdentity();
+  Eigen::Matrix<double, 4, 2> B_r = Eigen::Matrix<double, 4, 2>::Zero();
+  B_r.row(2) = PaperBasis().row(0);
+  B_r.row(3) = PaperBasis().row(2);
+  ASSERT_EQ(A.rows(), 4);
+  ASSERT_EQ(B.cols(), 2);
+  EXPECT_TRUE(A == Eigen::MatrixXd(A_r)) << A;
+  EXPECT_TRUE(B == Eigen::MatrixXd(B_r)) << B;
+
+  const Eigen::MatrixXd P = Mat(e.covariance()), L = Mat(e.gain());
+  ASSERT_EQ(P.rows(), 4);
+  ASSERT_EQ(L.rows(), 4);
+  ASSERT_EQ(L.cols(), 3);
+  EXPECT_LT((P - P.transpose()).norm(), 1e-14 * P.norm());
+  EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(P).info(), Eigen::Success);  // P > 0
+  // Filter Riccati equation A P + P A' - P C' V^-1 C P + W = 0 evaluated
+  // here from the returned P (doubles survive JSON exactly). The CARE solve
+  // reports ~1e-15 (relative_residual); 1e-10 relative to the size of the
+  // terms leaves room for the conditioning of P's small entries.
+  const Eigen::MatrixXd Vinv = V.inverse();
+  const Eigen::MatrixXd quad = P * C.transpose() * Vinv * C * P;
+  const Eigen::MatrixXd residual = A * P + P * A.transpose() - quad + W;
+  const double scale = (A * P).norm() + (P * A.transpose()).norm() + quad.norm() + W.norm();
+  EXPECT_LT(residual.norm(), 1e-10 * scale);
+  EXPECT_LT(e.relative_residual(), 1e-10);
+  // L = P C' V^-1 and the estimator x_hat' = (A - L C) x_hat + [B, L] [u; y].
+  const Eigen::MatrixXd L_expected = P * C.transpose() * Vinv;
+  EXPECT_LT((L - L_expected).norm(), 1e-12 * L_expected.norm());
+  const Eigen::MatrixXd Ae = Mat(e.estimator_state_matrix());
+  EXPECT_LT((Ae - (A - L * C)).norm(), 1e-12 * Ae.norm());
+  const Eigen::MatrixXd Be = Mat(e.estimator_input_matrix());
+  ASSERT_EQ(Be.cols(), 5);
+  EXPECT_LT((Be.leftCols(2) - B).norm(), 1e-12 * B.norm());  // D = 0
+  EXPECT_TRUE(Be.rightCols(3) == L);
+  // Stabilizing solution: the error dynamics A - L C are Hurwitz.
+  EXPECT_LT(Ae.eigenvalues().real().maxCoeff(), 0.0);
+
+  // Scaling both PSDs by alpha scales P by alpha and leaves L unchanged
+  // (substitute alpha P into the Riccati equation); a feed-through D
+  // changes only the first block of estimator_input_matrix to B - L D.
+  const double alpha = 4.0;
+  auto scaled = request;
+  *scaled.mutable_estimator()->mutable_process_noise_psd() = Msg(alpha * W);
+  *scaled.mutable_estimator()->mutable_sensor_noise_psd() = Msg(alpha * V);
+  Eigen::MatrixXd D(3, 2);
+  D << 0.0, 0.0, 0.0, 0.0, 0.3, -0.2;
+  *scaled.mutable_estimator()->mutable_feedthrough_matrix() = Msg(D);
+  const auto s = Both(&Stub::AnalyzeStrategies, kAnalyze, scaled).estimator();
+  EXPECT_LT((Mat(s.covariance()) - alpha * P).norm(), 1e-9 * alpha * P.norm());
+  EXPECT_LT((Mat(s.gain()) - L).norm(), 1e-9 * L.norm());
+  const Eigen::MatrixXd Bs = Mat(s.estimator_input_matrix());
+  EXPECT_LT((Bs.leftCols(2) - (B - Mat(s.gain()) * D)).norm(), 1e-12 * B.norm());
+}
+
+TEST_F(StrategyE2e, FitRecoversTheObjectiveOfAnAnalyzedResponse) {
+  // Off the multi-start grid (mu 0.985, sigma 2.5) and with phi != 0, so
+  // the fit must move and phi must reach the model on both methods.
+  const double mu = 0.985, sigma = 2.5, phi = 0.1;
+  auto analysis = Analysis(mu, sigma, 0.01);
+  analysis.set_phi_rad(phi);
+  const auto truth = Both(&Stub::AnalyzeStrategies, kAnalyze, analysis);
+  ASSERT_EQ(truth.response().trials_size(), 1);
+
+  balance::v1::FitStrategyObjectivesRequest fit;
+  *fit.mutable_recording() = truth.response();  // theta_ank, theta_hip, rad
+  fit.set_phi_rad(phi);
+  fit.mutable_options()->set_bypass_cache(true);
+  const auto out = Both(&Stub::FitStrategyObjectives, kFit, fit);
+  // Noise-free data made by the same forward model (exact expm propagation
+  // at the same sample times): the residual vanishes at the truth, so the
+  // minimizer is the truth and only Levenberg-Marquardt's stopping rule
+  // (relative step 1e-12 in log(1 - mu), log sigma; cost change 1e-15)
+  // and rounding limit the answer. Measured relative error 8e-14 in 1 - mu
+  // and 4e-14 in sigma (4 iterations); tolerance 1e-9 relative keeps four
+  // orders of margin for rounding differences, far finer than any
+  // physiological resolution of (mu, sigma).
+  EXPECT_TRUE(out.converged()) << out.termination();
+  EXPECT_NEAR(out.mu(), mu, 1e-9 * (1 - mu));
+  EXPECT_NEAR(out.sigma(), sigma, 1e-9 * sigma);
+  EXPECT_LT(out.residual_rms_rad(), 1e-9);
+  EXPECT_LT(out.residual_max_rad(), 1e-8);
+  EXPECT_LE(out.final_cost_rad2(), out.initial_cost_rad2());
+  EXPECT_GE(out.iterations(), 1u);
+  ASSERT_EQ(out.initial_angles_rad_size(), 2);  // default: the first sample
+  EXPECT_EQ(out.initial_angles_rad(0), truth.response().trials(0).data(0));
+  EXPECT_EQ(out.initial_angles_rad(1), truth.response().trials(0).data(1));
+  // K_r at the fit is the analysis gain (smooth in (mu, sigma), with
+  // d K / d(1 - mu) of order K / (1 - mu): relative error ~ that of 1 - mu).
+  EXPECT_LT((Mat(out.gain()) - Mat(truth.gain())).norm(), 1e-8 * Mat(truth.gain()).norm());
+
+  // Fitting with the wrong phi cannot reproduce the response: the residual
+  // (measured 0.032 rad) is far above the data's rounding (guards against
+  // phi being ignored by either method).
+  fit.set_phi_rad(0.0);
+  const auto wrong = Both(&Stub::FitStrategyObjectives, kFit, fit);
+  EXPECT_GT(wrong.residual_rms_rad(), 1e-6);
+}
+
+TEST_F(StrategyE2e, AnalyzeStrategiesTorqueAndEstimatorErrorsNameTheField) {
+  const auto good = WithTorques(Analysis(0.99, 1.0, 0.005));
+  auto no_body = good;
+  no_body.clear_body_model();
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, no_body, "body_model");
+  auto no_angles = good;
+  no_angles.clear_initial_angles_rad();
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, no_angles, "initial_angles_rad");
+  auto unused_body = good;
+  unused_body.set_include_joint_torques(false);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, unused_body, "body_model");
+  auto singular = good;  // B_m2 with a zero row (hip torque acts on nothing)
+  Eigen::MatrixXd B = Mat(good.body_model().input_matrix());
+  B.row(5).setZero();
+  *singular.mutable_body_model()->mutable_input_matrix() = Msg(B);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, singular, "body_model.input_matrix");
+  auto wrong_shape = good;
+  wrong_shape.mutable_body_model()->mutable_state_matrix()->set_rows(5);
+  wrong_shape.mutable_body_model()->mutable_state_matrix()->mutable_data()->Truncate(30);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, wrong_shape, "body_model.state_matrix");
+  auto not_kinematic = good;
+  not_kinematic.mutable_body_model()->mutable_state_matrix()->set_data(3, 0.5);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, not_kinematic, "body_model.state_matrix");
+
+  auto est = Analysis(0.99, 1.0, 0.005);
+  *est.mutable_estimator() = Sensors();
+  auto indefinite_v = est;
+  indefinite_v.mutable_estimator()->mutable_sensor_noise_psd()->set_data(0, -1e-4);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, indefinite_v, "estimator.sensor_noise_psd");
+  auto wrong_v = est;  // p x p with p = 3 sensors
+  *wrong_v.mutable_estimator()->mutable_sensor_noise_psd() = Msg(Eigen::Matrix2d::Identity());
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, wrong_v, "estimator.sensor_noise_psd");
+  auto wrong_c = est;
+  *wrong_c.mutable_estimator()->mutable_output_matrix() = Msg(Eigen::Matrix3d::Identity());
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, wrong_c, "estimator.output_matrix");
+  auto rates_only = est;  // angles unobservable from rate sensors
+  Eigen::MatrixXd C(2, 4);
+  C << 0, 0, 1, 0, 0, 0, 0, 1;
+  *rates_only.mutable_estimator()->mutable_output_matrix() = Msg(C);
+  *rates_only.mutable_estimator()->mutable_sensor_noise_psd() = Msg(Eigen::Matrix2d::Identity());
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, rates_only, "estimator.output_matrix");
+  auto no_noise = est;  // W = 0: no stabilizing filter on the double integrator
+  *no_noise.mutable_estimator()->mutable_process_noise_psd() = Msg(Eigen::Matrix4d::Zero());
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, no_noise, "estimator.process_noise_psd");
+  auto nan_w = est;
+  nan_w.mutable_estimator()->mutable_process_noise_psd()->set_data(15, std::nan(""));
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, nan_w, "estimator.process_noise_psd.data");
+  auto missing_w = est;
+  missing_w.mutable_estimator()->clear_process_noise_psd();
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, missing_w, "estimator.process_noise_psd");
+}
+
+TEST_F(StrategyE2e, FitStrategyObjectivesErrorsNameTheField) {
+  balance::v1::FitStrategyObjectivesRequest good;
+  auto* rec = good.mutable_recording();
+  rec->set_channel_count(2);
+  rec->set_sample_period_s(0.01);
+  auto* data = rec->add_trials()->mutable_data();
+  for (int k = 0; k < 50; ++k) {  // a decaying posture, shape irrelevant here
+    data->Add(0.08 * std::exp(-0.1 * k));
+    data->Add(0.17 * std::exp(-0.1 * k));
+  }
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, balance::v1::FitStrategyObjectivesRequest{},
+                   "recording");
+  auto three = good;
+  three.mutable_recording()->set_channel_count(3);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, three, "recording.channel_count");
+  auto two_trials = good;
+  *two_trials.mutable_recording()->add_trials() = good.recording().trials(0);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, two_trials, "recording.trials");
+  auto nan = good;
+  nan.mutable_recording()->mutable_trials(0)->set_data(7, std::nan(""));
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, nan, "recording.trials[0].data");
+  auto too_short = good;
+  too_short.mutable_recording()->mutable_trials(0)->mutable_data()->Truncate(4);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, too_short, "recording.trials[0].data");
+  auto ragged = good;
+  ragged.mutable_recording()->mutable_trials(0)->mutable_data()->Truncate(99);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, ragged, "recording.trials[0].data");
+  auto swapped = good;
+  swapped.mutable_recording()->add_channel_names("theta_hip");
+  swapped.mutable_recording()->add_channel_names("theta_ank");
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, swapped, "recording.channel_names");
+  auto no_period = good;
+  no_period.mutable_recording()->set_sample_period_s(0);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, no_period, "recording.sample_period_s");
+  auto upright = good;
+  upright.add_initial_angles_rad(0);
+  upright.add_initial_angles_rad(0);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, upright, "initial_angles_rad");
+  auto one_angle = good;
+  one_angle.add_initial_angles_rad(0.1);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, one_angle, "initial_angles_rad");
+  auto iterations = good;
+  iterations.mutable_fit()->set_max_iterations(5000);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, iterations, "fit.max_iterations");
+  auto start = good;
+  start.mutable_fit()->set_initial_mu(1.5);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, start, "fit.initial_mu");
+}
+
+TEST_F(StrategyE2e, CapabilitiesListTheFitRoute) {
+  grpc::ClientContext ctx;
+  balance::v1::Capabilities caps;
+  ASSERT_TRUE(stub_->GetCapabilities(&ctx, {}, &caps).ok());
+  bool found = false;
+  for (const auto& m : caps.methods()) {
+    if (m.name() != "FitStrategyObjectives") continue;
+    found = true;
+    EXPECT_EQ(m.rest_route(), "POST /v1:fitStrategyObjectives");
+    EXPECT_TRUE(m.available());
+    EXPECT_EQ(m.core_module(), "core/strategy");
+  }
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace balance::e2e
