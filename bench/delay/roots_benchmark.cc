@@ -9,7 +9,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/delay/collocation.h"
 #include "core/delay/delayed_pd.h"
+#include "core/delay/hessenberg_eigenvalues.h"
 
 namespace {
 
@@ -47,6 +49,36 @@ void BM_Baseline_Eigen26(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Baseline_Eigen26);
+
+// The collocation eigenvalues of one chart point (N = 8, 9 x 9), the stage
+// that dominated the root search: Eigen's EigenSolver on the generator
+// matrix (the previous path) vs Francis QR on the precomputed Hessenberg
+// form (hessenberg_eigenvalues.h, the current path).
+void BM_CollocationEigenvalues(benchmark::State& state) {
+  using namespace balance::delay::internal;
+  const auto points = ChartPoints(256);
+  const bool francis = state.range(0) != 0;
+  const double t2 = kPlant.tau * kPlant.tau;
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& q = points[k++ % points.size()];
+    if (francis) {
+      CollocationMatrix h = CollocationHessenbergMatrix(kPlant.a * t2, q.first * t2,
+                                                        q.second * kPlant.tau, 8);
+      std::complex<double> values[9];
+      benchmark::DoNotOptimize(HessenbergEigenvalues(&h, values));
+      benchmark::DoNotOptimize(values);
+    } else {
+      Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> solver(
+          Eigen::Matrix<double, 9, 9>(CollocationGeneratorMatrix(
+              kPlant.a * t2, q.first * t2, q.second * kPlant.tau, 8)),
+          false);
+      benchmark::DoNotOptimize(solver.eigenvalues());
+    }
+  }
+  state.SetLabel(francis ? "Francis QR on precomputed Hessenberg" : "Eigen::EigenSolver 9x9");
+}
+BENCHMARK(BM_CollocationEigenvalues)->ArgName("francis")->Arg(0)->Arg(1);
 
 void BM_RightmostRoot(benchmark::State& state) {
   const auto points = ChartPoints(256);

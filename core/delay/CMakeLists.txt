@@ -4,6 +4,7 @@ add_library(bid_delay
   collocation.cc
   decay_rate_grid.cc
   fastest_decay.cc
+  hessenberg_eigenvalues.cc
   plant.cc
   rightmost_roots.cc
   root_counting.cc

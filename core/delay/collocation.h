@@ -27,4 +27,13 @@ CollocationMatrix ChebyshevDifferentiation(int intervals);
 CollocationMatrix CollocationGeneratorMatrix(double a, double p, double d,
                                              int intervals);  // N in [4, 64]
 
+/// An upper Hessenberg matrix similar to CollocationGeneratorMatrix (same
+/// eigenvalues), H = Q^T M Q. Only row 0 of M depends on (a~, p~, d~), and
+/// the Householder reduction of the constant rows fixes e_0 (Q e_0 = e_0),
+/// so Q and Q^T M_rows>=1 Q are computed once per N and a call only forms
+/// row 0 = r(a~, p~, d~)^T Q, r linear in the coefficients: O(N) work
+/// instead of an O(N^3) reduction.
+CollocationMatrix CollocationHessenbergMatrix(double a, double p, double d,
+                                              int intervals);  // N in [4, 64]
+
 }  // namespace balance::delay::internal

@@ -9,6 +9,7 @@
 #include "core/common/check.h"
 #include "core/delay/characteristic_function.h"
 #include "core/delay/collocation.h"
+#include "core/delay/hessenberg_eigenvalues.h"
 #include "core/delay/root_polishing.h"
 #include "core/delay/root_counting.h"
 
@@ -46,17 +47,13 @@ using C = std::complex<double>;
 
 std::vector<C> CollocationSeeds(double a, double p, double d, int intervals,
                                 int count) {
-  const CollocationMatrix generator =
-      CollocationGeneratorMatrix(a, p, d, intervals);
-  Eigen::Matrix<C, Eigen::Dynamic, 1, 0, 65, 1> values;
-  if (intervals == 8) {
-    // The default size: a fixed-size solver is ~30 % faster.
-    Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> fixed(
-        Eigen::Matrix<double, 9, 9>(generator), false);
-    if (fixed.info() != Eigen::Success) return {};
-    values = fixed.eigenvalues();
-  } else {
-    Eigen::EigenSolver<CollocationMatrix> solver(generator, false);
+  // Francis QR on the precomputed Hessenberg form (hessenberg_eigenvalues.h);
+  // Eigen's solver on the generator only if it does not converge.
+  CollocationMatrix hessenberg = CollocationHessenbergMatrix(a, p, d, intervals);
+  Eigen::Matrix<C, Eigen::Dynamic, 1, 0, 65, 1> values(intervals + 1);
+  if (!HessenbergEigenvalues(&hessenberg, values.data())) {
+    Eigen::EigenSolver<CollocationMatrix> solver(
+        CollocationGeneratorMatrix(a, p, d, intervals), false);
     if (solver.info() != Eigen::Success) return {};
     values = solver.eigenvalues();
   }

@@ -7,5 +7,6 @@ bid_add_gtest(delay_test
     stability_boundary_test.cc
     sensitivity_test.cc
     decay_rate_grid_test.cc
+    hessenberg_eigenvalues_test.cc
   LIBS bid_delay
   LABELS delay)
