@@ -24,9 +24,10 @@ using balance::v1::FitStrategyObjectivesResponse;
 
 // Each cost evaluation re-simulates the whole recovery (one CARE + one
 // propagation), and a fit takes ~25 starts + ~5 evaluations per
-// Levenberg-Marquardt iteration: 20000 samples (100 s at 200 Hz, far longer
-// than a push recovery) keep a fit within seconds.
-constexpr int kMaxSamples = 20000;
+// Levenberg-Marquardt iteration: 120000 samples (2 min at 1 kHz, far longer
+// than a push recovery) keep a fit near a second (measured 1.2 s over REST
+// JSON, 0.16 s for 20000 samples).
+constexpr int kMaxSamples = 120000;
 constexpr int kMinSamples = 3;  // core FitObjectiveParameters
 constexpr double kDefaultMu = 0.99;  // core FitOptions defaults
 constexpr double kDefaultSigma = 1.0;

@@ -360,6 +360,50 @@ TEST_F(StrategyE2e, FitRecoversTheObjectiveOfAnAnalyzedResponse) {
   EXPECT_GT(wrong.residual_rms_rad(), 1e-6);
 }
 
+// Normalization fills the defaults before the cache key is taken: a fit
+// without theta_0 and one that spells out the first sample share one entry,
+// as do an estimator without D and one with an explicit zero D.
+TEST_F(StrategyE2e, DefaultsSpelledOutHitTheSameCacheEntry) {
+  const auto truth = Both(&Stub::AnalyzeStrategies, kAnalyze, Analysis(0.99, 1.5, 0.01));
+  balance::v1::FitStrategyObjectivesRequest fit;
+  *fit.mutable_recording() = truth.response();
+  balance::v1::FitStrategyObjectivesResponse first, second;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->FitStrategyObjectives(&ctx, fit, &first).ok());
+  }
+  EXPECT_EQ(first.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
+  auto spelled = fit;
+  spelled.add_initial_angles_rad(truth.response().trials(0).data(0));
+  spelled.add_initial_angles_rad(truth.response().trials(0).data(1));
+  spelled.mutable_fit()->set_initial_mu(0.99);
+  spelled.mutable_fit()->set_max_iterations(100);
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->FitStrategyObjectives(&ctx, spelled, &second).ok());
+  }
+  EXPECT_EQ(second.metadata().cache(), balance::v1::CACHE_STATUS_HIT);
+  EXPECT_EQ(second.mu(), first.mu());
+  EXPECT_EQ(second.sigma(), first.sigma());
+
+  auto est = Analysis(0.99, 1.0, 0.005);
+  est.clear_options();
+  *est.mutable_estimator() = Sensors();
+  balance::v1::AnalyzeStrategiesResponse a, b;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->AnalyzeStrategies(&ctx, est, &a).ok());
+  }
+  EXPECT_EQ(a.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
+  *est.mutable_estimator()->mutable_feedthrough_matrix() = Msg(Eigen::MatrixXd::Zero(3, 2));
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->AnalyzeStrategies(&ctx, est, &b).ok());
+  }
+  EXPECT_EQ(b.metadata().cache(), balance::v1::CACHE_STATUS_HIT);
+  EXPECT_EQ(b.estimator().SerializeAsString(), a.estimator().SerializeAsString());
+}
+
 TEST_F(StrategyE2e, AnalyzeStrategiesTorqueAndEstimatorErrorsNameTheField) {
   const auto good = WithTorques(Analysis(0.99, 1.0, 0.005));
   auto no_body = good;
@@ -453,6 +497,9 @@ TEST_F(StrategyE2e, FitStrategyObjectivesErrorsNameTheField) {
   auto one_angle = good;
   one_angle.add_initial_angles_rad(0.1);
   ExpectFieldError(&Stub::FitStrategyObjectives, kFit, one_angle, "initial_angles_rad");
+  auto too_long = good;  // 120001 samples: above the fit's bound
+  too_long.mutable_recording()->mutable_trials(0)->mutable_data()->Resize(2 * 120001, 0.01);
+  ExpectFieldError(&Stub::FitStrategyObjectives, kFit, too_long, "recording.trials[0].data");
   auto iterations = good;
   iterations.mutable_fit()->set_max_iterations(5000);
   ExpectFieldError(&Stub::FitStrategyObjectives, kFit, iterations, "fit.max_iterations");
