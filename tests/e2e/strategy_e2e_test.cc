@@ -5,6 +5,7 @@
 // independent relation, and every error naming its field path.
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 
 #include <Eigen/Dense>
@@ -358,6 +359,34 @@ TEST_F(StrategyE2e, FitRecoversTheObjectiveOfAnAnalyzedResponse) {
   fit.set_phi_rad(0.0);
   const auto wrong = Both(&Stub::FitStrategyObjectives, kFit, fit);
   EXPECT_GT(wrong.residual_rms_rad(), 1e-6);
+}
+
+// The same round trip with 0.1 deg white measurement noise (fixed seed), the
+// resolution of good motion capture: at the least-squares optimum the
+// residual RMS estimates the noise SD (2 parameters out of 602 residuals:
+// bias sqrt(600/602) - 1 = -0.2 %; sampling SD of an RMS of 602 Gaussians
+// 1/sqrt(2 * 602) = 2.9 %), so it must be within 10 % (> 3 SD) of 0.1 deg;
+// (mu, sigma) within core/strategy's acceptance for this noise, 5 % in
+// 1 - mu and in sigma (docs/strategy.md: 0.02-0.2 % there). Measured here:
+// RMS 0.970 of the noise SD, 1 - mu and sigma errors 0.12 % and 0.13 %.
+TEST_F(StrategyE2e, FitOfANoisyAnalyzedResponseLeavesTheNoise) {
+  const double mu = 0.99, sigma = 1.5, noise = 0.1 * kDegree;
+  const auto truth = Both(&Stub::AnalyzeStrategies, kAnalyze, Analysis(mu, sigma, 0.01));
+  balance::v1::FitStrategyObjectivesRequest fit;
+  *fit.mutable_recording() = truth.response();
+  ASSERT_EQ(fit.recording().trials(0).data_size(), 602);
+  std::mt19937 rng(20261213);
+  std::normal_distribution<double> gauss(0.0, noise);
+  auto* data = fit.mutable_recording()->mutable_trials(0)->mutable_data();
+  for (int i = 2; i < data->size(); ++i) (*data)[i] += gauss(rng);  // theta_0 exact
+  fit.add_initial_angles_rad(5 * kDegree);  // the released posture is known
+  fit.add_initial_angles_rad(10 * kDegree);
+  fit.mutable_options()->set_bypass_cache(true);
+  const auto out = Both(&Stub::FitStrategyObjectives, kFit, fit);
+  EXPECT_TRUE(out.converged()) << out.termination();
+  EXPECT_NEAR(out.residual_rms_rad(), noise, 0.1 * noise);
+  EXPECT_NEAR(1 - out.mu(), 1 - mu, 0.05 * (1 - mu));
+  EXPECT_NEAR(out.sigma(), sigma, 0.05 * sigma);
 }
 
 // Normalization fills the defaults before the cache key is taken: a fit
