@@ -1,8 +1,14 @@
 // Round-trip latency of IdentifySystem on the issue-5 request (5 trials x
 // 9000 x 4 channels) against an in-process server on loopback: gRPC,
 // REST JSON and REST protobuf (cache bypassed: full decode + CR(10) +
-// encode), cache hits on both transports, and GetCapabilities as the
-// transport floor. Prints p50/p90/p99 in ms.
+// encode), cache hits on both transports, and two transport floors:
+// GetCapabilities (an empty request) and the same 1.4 MB request rejected
+// before any work (gRPC: by a second server that requires a token, after
+// gRPC has received and parsed the message; REST: POSTed to an unknown
+// route, after httplib has read the body). The in-process hit cost
+// (BalanceService::Call on a hit: normalize + SHA-256 key + SQLite get +
+// parse, no transport) separates the cache from the wire. Prints
+// p50/p90/p99 in ms.
 #include <Eigen/Dense>  // before httplib.h (<resolv.h> defines _res)
 #include <httplib.h>
 
@@ -10,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <vector>
 
@@ -111,6 +118,58 @@ int main(int argc, char** argv) {
     auto r = rest.Post("/v1:identifySystem", json_cached, "application/json");
     return r && r->status == 200 && r->get_header_value("X-Cache") == "HIT";
   });
+  const std::string bin_cached = cached.SerializeAsString();
+  Report("REST protobuf IdentifySystem, cache hit", n, [&] {
+    auto r = rest.Post("/v1:identifySystem", {{"Accept", "application/x-protobuf"}},
+                       bin_cached, "application/x-protobuf");
+    return r && r->status == 200 && r->get_header_value("X-Cache") == "HIT";
+  });
+  {
+    const balance::server::MethodSpec* method = app.service().FindMethod("IdentifySystem");
+    Report("in-process cache hit (no transport)", n, [&] {
+      balance::v1::IdentifySystemRequest request = cached;
+      balance::v1::IdentifySystemResponse out;
+      balance::server::CallOutcome outcome;
+      return app.service().Call(*method, &request, &out, {nullptr, "bench"}, &outcome).ok() &&
+             outcome.cache == balance::v1::CACHE_STATUS_HIT;
+    });
+    Report("  of which: copying the request (floor)", n, [&] {
+      balance::v1::IdentifySystemRequest request = cached;
+      return request.recording().trials_size() == 5;
+    });
+  }
+  Report("REST 3.5 MB JSON to unknown route (floor)", n, [&] {
+    auto r = rest.Post("/v1:noSuchMethod", json_cached, "application/json");
+    return r && r->status == 404;
+  });
+  Report("REST 1.4 MB protobuf to unknown route (floor)", n, [&] {
+    auto r = rest.Post("/v1:noSuchMethod", bin_cached, "application/x-protobuf");
+    return r && r->status == 404;
+  });
+  {
+    // Same server code with bearer auth: an unauthenticated call is
+    // rejected after gRPC has received and parsed the whole message.
+    const auto token = dir / "token";
+    std::ofstream(token) << "bench-token-0123456789abcdef\n";
+    balance::server::ServerConfig auth_config = config;
+    auth_config.token_file = token.string();
+    balance::server::ServerApp auth_app(auth_config);
+    if (!auth_app.Start(&error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    auto auth_channel = grpc::CreateCustomChannel(
+        "127.0.0.1:" + std::to_string(auth_app.grpc_port()),
+        grpc::InsecureChannelCredentials(), args);
+    auto auth_stub = balance::v1::BalanceService::NewStub(auth_channel);
+    Report("gRPC 1.4 MB request rejected by auth (floor)", n, [&] {
+      grpc::ClientContext ctx;
+      balance::v1::IdentifySystemResponse out;
+      return auth_stub->IdentifySystem(&ctx, cached, &out).error_code() ==
+             grpc::StatusCode::UNAUTHENTICATED;
+    });
+    auth_app.Shutdown(std::chrono::milliseconds(500));
+  }
   app.Shutdown(std::chrono::milliseconds(500));
   std::filesystem::remove_all(dir);
   return 0;

@@ -9,6 +9,7 @@
 #include "core/common/check.h"
 #include "server/service/adapters.h"
 #include "server/service/version.h"
+#include "storage/sha256.h"
 
 namespace balance::server {
 namespace {
@@ -39,6 +40,37 @@ ResponseMetadata* MutableMetadata(pb::Message* response) {
   return static_cast<ResponseMetadata*>(
       response->GetReflection()->MutableMessage(response, f));
 }
+
+// A ZeroCopyOutputStream that feeds a SHA-256 hasher in 64 KiB blocks.
+class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
+ public:
+  explicit HashingOutputStream(balance::storage::Sha256Hasher* hasher)
+      : hasher_(hasher) {}
+  ~HashingOutputStream() override { Flush(); }
+
+  bool Next(void** data, int* size) override {
+    Flush();
+    used_ = buffer_.size();
+    *data = buffer_.data();
+    *size = static_cast<int>(buffer_.size());
+    return true;
+  }
+  void BackUp(int count) override { used_ -= static_cast<size_t>(count); }
+  int64_t ByteCount() const override {
+    return static_cast<int64_t>(flushed_ + used_);
+  }
+
+ private:
+  void Flush() {
+    hasher_->Update(std::string_view(buffer_.data(), used_));
+    flushed_ += used_;
+    used_ = 0;
+  }
+  balance::storage::Sha256Hasher* hasher_;
+  std::vector<char> buffer_ = std::vector<char>(64 * 1024);
+  size_t used_ = 0;
+  size_t flushed_ = 0;
+};
 
 std::vector<MethodSpec> AllMethods() {
   std::vector<MethodSpec> all;
@@ -103,19 +135,24 @@ const MethodSpec* BalanceService::FindRestRoute(std::string_view verb,
 
 std::string BalanceService::CacheKey(const MethodSpec& method,
                                      const pb::Message& normalized) const {
-  // Deterministic binary serialization of the parsed message: independent of
-  // JSON vs binary input and of field order on the wire.
-  std::string bytes;
-  bytes.reserve(normalized.ByteSizeLong() + 64);
-  bytes.append(kAlgorithmVersion).push_back('\n');
-  bytes.append(method.name).push_back('\n');
+  // SHA-256 of the deterministic binary serialization of the parsed message:
+  // independent of JSON vs binary input and of field order on the wire. The
+  // serializer writes straight into the hasher (HashingOutputStream), so a
+  // 1.4 MB request is not copied into a buffer first.
+  balance::storage::Sha256Hasher hasher;
+  hasher.Update(kAlgorithmVersion);
+  hasher.Update("\n");
+  hasher.Update(method.name);
+  hasher.Update("\n");
+  // SerializeWithCachedSizes needs the sizes ByteSizeLong computes.
+  (void)normalized.ByteSizeLong();
   {
-    pb::io::StringOutputStream raw(&bytes);
-    pb::io::CodedOutputStream coded(&raw);
+    HashingOutputStream sink(&hasher);
+    pb::io::CodedOutputStream coded(&sink);
     coded.SetSerializationDeterministic(true);
     normalized.SerializeWithCachedSizes(&coded);
   }
-  return balance::storage::Sha256Hex(bytes);
+  return balance::storage::ToHex(hasher.Finish());
 }
 
 Status BalanceService::Compute(const MethodSpec& method,

@@ -167,15 +167,41 @@ TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
   EXPECT_EQ(v[0].first, "tau_s");
 }
 
-TEST_F(MethodsE2e, UnavailableMethodsSayUnimplementedOnBothTransports) {
+// A method whose core module is in the build never answers 501, and one
+// that is not answers 501 / UNIMPLEMENTED on both transports. In the full
+// build every entry is available, so the second half is checked on a
+// service built with an entry marked unavailable (the same table mechanism
+// the adapters use when CMake leaves a module out).
+TEST_F(MethodsE2e, AvailabilityDecidesUnimplementedOnBothTransports) {
+  int available = 0;
   for (const auto& m : server_->app().service().methods()) {
-    if (m.available) continue;
+    if (m.rest_verb != "POST") continue;
     SCOPED_TRACE(m.name);
     auto res = rest_->Post(m.rest_path, "{}", "application/json");
     ASSERT_TRUE(res);
-    EXPECT_EQ(res->status, 501);
-    EXPECT_EQ(RestErrorStatus(res->body), "UNIMPLEMENTED");
+    if (m.available) {
+      ++available;
+      EXPECT_NE(res->status, 501);
+      EXPECT_NE(RestErrorStatus(res->body), "UNIMPLEMENTED");
+    } else {
+      EXPECT_EQ(res->status, 501);
+      EXPECT_EQ(RestErrorStatus(res->body), "UNIMPLEMENTED");
+    }
   }
+  EXPECT_GT(available, 0);
+
+  const balance::server::MethodSpec missing =
+      balance::server::UnavailableMethod<balance::v1::DesignLqrRequest,
+                                         balance::v1::DesignLqrResponse>(
+          "DesignLqr", "/v1:designLqr", "core/control");
+  balance::v1::DesignLqrRequest request;
+  balance::v1::DesignLqrResponse response;
+  const balance::server::Status s = server_->app().service().Call(
+      missing, &request, &response, {nullptr, "test"}, nullptr);
+  EXPECT_EQ(s.code(), balance::server::Code::kUnimplemented);
+  EXPECT_NE(s.message().find("core/control"), std::string::npos) << s.message();
+  EXPECT_EQ(balance::server::HttpStatusFor(s.code()), 501);
+  EXPECT_EQ(static_cast<int>(s.code()), static_cast<int>(grpc::StatusCode::UNIMPLEMENTED));
 }
 
 }  // namespace

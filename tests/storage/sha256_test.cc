@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "storage/result_cache.h"
+#include "storage/sha256.h"
 
 namespace balance::storage {
 namespace {
@@ -35,3 +36,24 @@ TEST(Sha256HexTest, EmptyInputAndEmbeddedNul) {
 
 }  // namespace
 }  // namespace balance::storage
+
+// The incremental hasher fed in uneven pieces (splitting blocks and the
+// padding boundary) must give the FIPS 180-2 one-million-'a' digest.
+TEST(Sha256HasherTest, PiecewiseUpdatesMatchFips180MillionAVector) {
+  const std::string a(1000000, 'a');
+  balance::storage::Sha256Hasher hasher;
+  size_t offset = 0;
+  for (size_t piece : {size_t{1}, size_t{63}, size_t{64}, size_t{65}, size_t{4096}}) {
+    hasher.Update(std::string_view(a).substr(offset, piece));
+    offset += piece;
+  }
+  hasher.Update(std::string_view(a).substr(offset));
+  EXPECT_EQ(balance::storage::ToHex(hasher.Finish()),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Sha256HasherTest, EmptyMatchesOneShot) {
+  balance::storage::Sha256Hasher hasher;
+  hasher.Update("");
+  EXPECT_EQ(balance::storage::ToHex(hasher.Finish()), balance::storage::Sha256Hex(""));
+}
