@@ -5,6 +5,7 @@
 // (Table 1 statistics, (p*, d*), (p-hat, d-hat), H1-H3 and Welch tests).
 // Target (issue 3): <= 200 ms. Baseline in the same run: a 256 x 256 dense
 // matrix product (machine-speed reference for the ratio in docs).
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +42,9 @@ void BM_FitAndSummarizeSubject(benchmark::State& state) {
                                         RecoveryRefinement::kEquationErrorCeres,
                                         RecoveryRefinement::kOutputError};
   options.refinement_method = methods[state.range(0)];
+  // Arg 3 = 1: t1 given at the end of the push (docs/recovery.md, "Window
+  // start") instead of the detected maximum excursion.
+  if (state.range(1) != 0) options.window.max_excursion_time_s = 0.3;
   for (auto _ : state) {
     std::vector<TrialEstimate> estimates;
     for (int i = 0; i < 20; ++i) {
@@ -52,9 +56,13 @@ void BM_FitAndSummarizeSubject(benchmark::State& state) {
     SubjectSummary summary = SummarizeSubject(a, estimates);
     benchmark::DoNotOptimize(summary);
   }
-  state.SetLabel(ToString(options.refinement_method));
+  state.SetLabel(std::string(ToString(options.refinement_method)) +
+                 (state.range(1) != 0 ? ", t1 = push end" : ", t1 = max excursion"));
 }
-BENCHMARK(BM_FitAndSummarizeSubject)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitAndSummarizeSubject)
+    ->ArgNames({"method", "push_end"})
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Baseline_MatMul256(benchmark::State& state) {
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(256, 256);
