@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +137,47 @@ int main(int argc, char** argv) {
     Report("  of which: copying the request (floor)", n, [&] {
       balance::v1::IdentifySystemRequest request = cached;
       return request.recording().trials_size() == 5;
+    });
+  }
+  {
+    // Where a hit pays: a small request (1 trial x 200 samples) and an
+    // expensive one (a 200 x 200 gamma1 grid, ~0.1 s of root finding).
+    balance::v1::IdentifySystemRequest small;
+    auto* rec = small.mutable_recording();
+    rec->set_channel_count(1);
+    rec->set_sample_period_s(0.01);
+    auto* data = rec->add_trials()->mutable_data();
+    double x = 0;
+    for (int t = 0; t < 200; ++t) data->Add(x = 0.8 * x + 0.1 * std::sin(1.7 * t));
+    small.set_max_lag(5);
+    Report("gRPC small IdentifySystem (1 x 200), cache hit", n, [&] {
+      grpc::ClientContext ctx;
+      balance::v1::IdentifySystemResponse out;
+      return stub->IdentifySystem(&ctx, small, &out).ok() &&
+             out.metadata().cache() == balance::v1::CACHE_STATUS_HIT;
+    });
+    balance::v1::AnalyzeDelayStabilityRequest grid;
+    grid.set_a_per_s2(0.7);
+    grid.set_tau_s(0.2);
+    auto* g = grid.mutable_grid();
+    g->set_p_min_per_s2(0.0);
+    g->set_p_max_per_s2(12.0);
+    g->set_p_count(200);
+    g->set_d_min_per_s(0.0);
+    g->set_d_max_per_s(6.0);
+    g->set_d_count(200);
+    balance::v1::AnalyzeDelayStabilityRequest grid_uncached = grid;
+    grid_uncached.mutable_options()->set_bypass_cache(true);
+    Report("gRPC 200x200 gamma1 grid, computed", std::max(5, n / 10), [&] {
+      grpc::ClientContext ctx;
+      balance::v1::AnalyzeDelayStabilityResponse out;
+      return stub->AnalyzeDelayStability(&ctx, grid_uncached, &out).ok();
+    });
+    Report("gRPC 200x200 gamma1 grid, cache hit", n, [&] {
+      grpc::ClientContext ctx;
+      balance::v1::AnalyzeDelayStabilityResponse out;
+      return stub->AnalyzeDelayStability(&ctx, grid, &out).ok() &&
+             out.metadata().cache() == balance::v1::CACHE_STATUS_HIT;
     });
   }
   Report("REST 3.5 MB JSON to unknown route (floor)", n, [&] {

@@ -276,35 +276,40 @@ void BalanceService::ScoreCohortItem(balance::v1::CohortRequest* request,
                                      balance::v1::CohortResult* result,
                                      const CallContext& ctx) {
   result->set_correlation_id(request->correlation_id());
-  const MethodSpec* method = nullptr;
-  pb::Message* sub_request = nullptr;
-  pb::Message* sub_response = nullptr;
-  switch (request->request_case()) {
-    case balance::v1::CohortRequest::kIdentifySystem:
-      method = FindMethod("IdentifySystem");
-      sub_request = request->mutable_identify_system();
-      sub_response = result->mutable_identify_system();
-      break;
-    case balance::v1::CohortRequest::kFitDelayedPd:
-      method = FindMethod("FitDelayedPd");
-      sub_request = request->mutable_fit_delayed_pd();
-      sub_response = result->mutable_fit_delayed_pd();
-      break;
-    case balance::v1::CohortRequest::kAnalyzeDelayStability:
-      method = FindMethod("AnalyzeDelayStability");
-      sub_request = request->mutable_analyze_delay_stability();
-      sub_response = result->mutable_analyze_delay_stability();
-      break;
-    case balance::v1::CohortRequest::REQUEST_NOT_SET:
-      break;
+  // The item is answered by the method whose request type the set oneof
+  // field has; the response goes to the CohortResult field of the same name
+  // (tests/e2e checks that every oneof field has its method and result).
+  const pb::OneofDescriptor* oneof =
+      balance::v1::CohortRequest::descriptor()->FindOneofByName("request");
+  const pb::FieldDescriptor* field =
+      request->GetReflection()->GetOneofFieldDescriptor(*request, oneof);
+  const MethodSpec* method =
+      field == nullptr ? nullptr : FindMethodByRequestType(field->message_type());
+  const pb::FieldDescriptor* result_field =
+      field == nullptr
+          ? nullptr
+          : balance::v1::CohortResult::descriptor()->FindFieldByName(field->name());
+  Status s;
+  if (method == nullptr || result_field == nullptr) {
+    std::string names;
+    for (int k = 0; k < oneof->field_count(); ++k) {
+      names += (k ? ", " : "") + oneof->field(k)->name();
+    }
+    s = Status::InvalidField("request", "exactly one of " + names + " must be set");
+  } else {
+    s = Call(*method, request->GetReflection()->MutableMessage(request, field),
+             result->GetReflection()->MutableMessage(result, result_field), ctx,
+             nullptr);
   }
-  Status s = method == nullptr
-                 ? Status::InvalidField("request",
-                                        "exactly one of identify_system, "
-                                        "fit_delayed_pd, analyze_delay_stability "
-                                        "must be set")
-                 : Call(*method, sub_request, sub_response, ctx, nullptr);
   if (!s.ok()) *result->mutable_error() = s.ToProto();
+}
+
+const MethodSpec* BalanceService::FindMethodByRequestType(
+    const pb::Descriptor* request_type) const {
+  for (const MethodSpec& m : methods_) {
+    if (m.request_prototype->GetDescriptor() == request_type) return &m;
+  }
+  return nullptr;
 }
 
 balance::v1::Capabilities BalanceService::Capabilities() const {

@@ -46,6 +46,9 @@ class BalanceService {
   const MethodSpec* FindMethod(std::string_view name) const;
   const MethodSpec* FindRestRoute(std::string_view verb,
                                   std::string_view path) const;
+  /// The method whose request message type is `request_type` (or null).
+  const MethodSpec* FindMethodByRequestType(
+      const google::protobuf::Descriptor* request_type) const;
 
   /// Runs one unary method. `request` is normalized in place.
   Status Call(const MethodSpec& method, google::protobuf::Message* request,

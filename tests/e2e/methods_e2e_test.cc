@@ -204,5 +204,90 @@ TEST_F(MethodsE2e, AvailabilityDecidesUnimplementedOnBothTransports) {
   EXPECT_EQ(static_cast<int>(s.code()), static_cast<int>(grpc::StatusCode::UNIMPLEMENTED));
 }
 
+// Every kind of cohort item reaches its method: each oneof field of
+// CohortRequest has a served method of that request type and a CohortResult
+// field of the same name holding that method's response type.
+TEST_F(MethodsE2e, EveryCohortItemKindHasItsMethodAndResultField) {
+  const auto* oneof = balance::v1::CohortRequest::descriptor()->FindOneofByName("request");
+  ASSERT_NE(oneof, nullptr);
+  for (int k = 0; k < oneof->field_count(); ++k) {
+    const auto* field = oneof->field(k);
+    SCOPED_TRACE(field->name());
+    const auto* method =
+        server_->app().service().FindMethodByRequestType(field->message_type());
+    ASSERT_NE(method, nullptr);
+    const auto* result =
+        balance::v1::CohortResult::descriptor()->FindFieldByName(field->name());
+    ASSERT_NE(result, nullptr);
+    EXPECT_EQ(result->message_type(), method->response_prototype->GetDescriptor());
+    EXPECT_EQ(result->containing_oneof()->name(), "result");
+  }
+}
+
+// A mixed cohort (LQR design, strategy analysis and its fit, an empty item)
+// over the stream answers each item exactly as the unary call does.
+TEST_F(MethodsE2e, MixedCohortStreamMatchesUnaryCalls) {
+  if (!Available("DesignLqr") || !Available("AnalyzeStrategies")) {
+    GTEST_SKIP() << "core/control or core/strategy not in this build";
+  }
+  balance::v1::DesignLqrRequest lqr;
+  lqr.set_lqr_case(balance::v1::LQR_CASE_1);
+  balance::v1::AnalyzeStrategiesRequest strategies;
+  strategies.set_mu(0.99);
+  strategies.set_sigma(1.0);
+  strategies.add_initial_angles_rad(0.05);
+  strategies.add_initial_angles_rad(-0.03);
+  strategies.set_duration_s(2.0);
+  strategies.set_sample_period_s(0.02);
+  grpc::ClientContext uctx1, uctx2;
+  balance::v1::DesignLqrResponse lqr_unary;
+  ASSERT_TRUE(stub_->DesignLqr(&uctx1, lqr, &lqr_unary).ok());
+  balance::v1::AnalyzeStrategiesResponse strategies_unary;
+  ASSERT_TRUE(stub_->AnalyzeStrategies(&uctx2, strategies, &strategies_unary).ok());
+  // The analysed response as a recording to fit (mu, sigma) back from.
+  balance::v1::FitStrategyObjectivesRequest fit;
+  *fit.mutable_recording() = strategies_unary.response();
+  grpc::ClientContext uctx3;
+  balance::v1::FitStrategyObjectivesResponse fit_unary;
+  ASSERT_TRUE(stub_->FitStrategyObjectives(&uctx3, fit, &fit_unary).ok());
+  EXPECT_NEAR(fit_unary.mu(), 0.99, 1e-6);  // exact model: solver tolerance only
+
+  grpc::ClientContext ctx;
+  auto stream = stub_->ScoreCohort(&ctx);
+  balance::v1::CohortRequest item;
+  *item.mutable_design_lqr() = lqr;
+  ASSERT_TRUE(stream->Write(item));
+  item.Clear();
+  *item.mutable_analyze_strategies() = strategies;
+  ASSERT_TRUE(stream->Write(item));
+  item.Clear();
+  *item.mutable_fit_strategy_objectives() = fit;
+  ASSERT_TRUE(stream->Write(item));
+  item.Clear();
+  item.set_correlation_id("empty");
+  ASSERT_TRUE(stream->Write(item));
+  stream->WritesDone();
+  std::vector<balance::v1::CohortResult> results;
+  balance::v1::CohortResult r;
+  while (stream->Read(&r)) results.push_back(r);
+  ASSERT_TRUE(stream->Finish().ok());
+  ASSERT_EQ(results.size(), 4u);
+  auto same = [](auto a, auto b) {
+    a.mutable_metadata()->clear_cache();
+    b.mutable_metadata()->clear_cache();
+    return a.SerializeAsString() == b.SerializeAsString();
+  };
+  ASSERT_TRUE(results[0].has_design_lqr());
+  EXPECT_TRUE(same(results[0].design_lqr(), lqr_unary));
+  ASSERT_TRUE(results[1].has_analyze_strategies());
+  EXPECT_TRUE(same(results[1].analyze_strategies(), strategies_unary));
+  ASSERT_TRUE(results[2].has_fit_strategy_objectives());
+  EXPECT_TRUE(same(results[2].fit_strategy_objectives(), fit_unary));
+  ASSERT_TRUE(results[3].has_error());
+  EXPECT_EQ(results[3].correlation_id(), "empty");
+  EXPECT_EQ(results[3].error().code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+  EXPECT_NE(results[3].error().message().find("fit_strategy_objectives"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace balance::e2e
