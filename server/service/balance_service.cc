@@ -3,6 +3,8 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
+#include <algorithm>
+#include <memory>
 #include <new>
 #include <thread>
 
@@ -41,18 +43,21 @@ ResponseMetadata* MutableMetadata(pb::Message* response) {
       response->GetReflection()->MutableMessage(response, f));
 }
 
-// A ZeroCopyOutputStream that feeds a SHA-256 hasher in 64 KiB blocks.
+// A ZeroCopyOutputStream that feeds a SHA-256 hasher in blocks of at most
+// 64 KiB (sized to the message, uninitialized: small requests stay cheap).
 class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
  public:
-  explicit HashingOutputStream(balance::storage::Sha256Hasher* hasher)
-      : hasher_(hasher) {}
+  HashingOutputStream(balance::storage::Sha256Hasher* hasher, size_t message_bytes)
+      : hasher_(hasher),
+        capacity_(std::clamp<size_t>(message_bytes, 64, 64 * 1024)),
+        buffer_(new char[capacity_]) {}
   ~HashingOutputStream() override { Flush(); }
 
   bool Next(void** data, int* size) override {
     Flush();
-    used_ = buffer_.size();
-    *data = buffer_.data();
-    *size = static_cast<int>(buffer_.size());
+    used_ = capacity_;
+    *data = buffer_.get();
+    *size = static_cast<int>(capacity_);
     return true;
   }
   void BackUp(int count) override { used_ -= static_cast<size_t>(count); }
@@ -62,12 +67,13 @@ class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
 
  private:
   void Flush() {
-    hasher_->Update(std::string_view(buffer_.data(), used_));
+    hasher_->Update(std::string_view(buffer_.get(), used_));
     flushed_ += used_;
     used_ = 0;
   }
   balance::storage::Sha256Hasher* hasher_;
-  std::vector<char> buffer_ = std::vector<char>(64 * 1024);
+  size_t capacity_;
+  std::unique_ptr<char[]> buffer_;
   size_t used_ = 0;
   size_t flushed_ = 0;
 };
@@ -145,9 +151,9 @@ std::string BalanceService::CacheKey(const MethodSpec& method,
   hasher.Update(method.name);
   hasher.Update("\n");
   // SerializeWithCachedSizes needs the sizes ByteSizeLong computes.
-  (void)normalized.ByteSizeLong();
+  const size_t message_bytes = normalized.ByteSizeLong();
   {
-    HashingOutputStream sink(&hasher);
+    HashingOutputStream sink(&hasher, message_bytes);
     pb::io::CodedOutputStream coded(&sink);
     coded.SetSerializationDeterministic(true);
     normalized.SerializeWithCachedSizes(&coded);
