@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(balance_id VERSION 0.1.0 LANGUAGES CXX)
+project(balance_id VERSION 0.2.0 LANGUAGES CXX)
 
 # Release by default: the README commands and CI build optimized code.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -17,6 +17,7 @@ add_library(bid_server_service STATIC
   service/status.cc
   service/validation.cc
   service/balance_service.cc
+  service/lookup_result.cc
   service/identification_adapter.cc
   service/control_adapter.cc
   service/delay_adapter.cc

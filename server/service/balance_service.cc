@@ -2,11 +2,14 @@
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/reflection.h>
+#include <google/protobuf/repeated_field.h>
 
 #include <algorithm>
 #include <memory>
 #include <new>
 #include <thread>
+#include <vector>
 
 #include "core/common/check.h"
 #include "server/service/adapters.h"
@@ -33,14 +36,56 @@ balance::v1::RequestOptions* MutableOptions(pb::Message* request) {
       request->GetReflection()->MutableMessage(request, f));
 }
 
-ResponseMetadata* MutableMetadata(pb::Message* response) {
-  const pb::FieldDescriptor* f =
-      response->GetDescriptor()->FindFieldByName("metadata");
-  if (f == nullptr || f->message_type() != ResponseMetadata::descriptor()) {
-    return nullptr;
+
+// -0.0 becomes +0.0 in every double and float field, nested messages
+// included: the JSON decoder reads "-0" as the integer 0 while the binary
+// path keeps the sign, and both must be one request with one cache key and
+// one result. (x == 0 is true for both zeros; assigning 0 clears the sign.)
+template <class T>
+void ClearSignedZeros(pb::RepeatedField<T>* values) {
+  for (T& x : *values) {
+    if (x == 0) x = 0;
   }
-  return static_cast<ResponseMetadata*>(
-      response->GetReflection()->MutableMessage(response, f));
+}
+
+void CanonicalizeSignedZeros(pb::Message* message, int depth = 0) {
+  if (depth > 64) return;  // bounded like the decoders' nesting limit
+  const pb::Reflection* r = message->GetReflection();
+  std::vector<const pb::FieldDescriptor*> fields;
+  r->ListFields(*message, &fields);
+  for (const pb::FieldDescriptor* f : fields) {
+    switch (f->cpp_type()) {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+      case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+        if (f->is_repeated()) {
+          ClearSignedZeros(r->MutableRepeatedField<double>(message, f));
+        } else if (r->GetDouble(*message, f) == 0) {
+          r->SetDouble(message, f, 0.0);
+        }
+        break;
+      case pb::FieldDescriptor::CPPTYPE_FLOAT:
+        if (f->is_repeated()) {
+          ClearSignedZeros(r->MutableRepeatedField<float>(message, f));
+        } else if (r->GetFloat(*message, f) == 0) {
+          r->SetFloat(message, f, 0.0f);
+        }
+        break;
+#pragma GCC diagnostic pop
+      case pb::FieldDescriptor::CPPTYPE_MESSAGE:
+        if (f->is_map()) break;
+        if (f->is_repeated()) {
+          for (int i = 0; i < r->FieldSize(*message, f); ++i) {
+            CanonicalizeSignedZeros(r->MutableRepeatedMessage(message, f, i), depth + 1);
+          }
+        } else {
+          CanonicalizeSignedZeros(r->MutableMessage(message, f), depth + 1);
+        }
+        break;
+      default:
+        break;
+    }
+  }
 }
 
 // A ZeroCopyOutputStream that feeds a SHA-256 hasher in blocks of at most
@@ -94,6 +139,34 @@ uint32_t DefaultConcurrency() {
 
 }  // namespace
 
+ResponseMetadata* MutableResponseMetadata(pb::Message* response) {
+  const pb::FieldDescriptor* f =
+      response->GetDescriptor()->FindFieldByName("metadata");
+  if (f == nullptr || f->message_type() != ResponseMetadata::descriptor()) {
+    return nullptr;
+  }
+  return static_cast<ResponseMetadata*>(
+      response->GetReflection()->MutableMessage(response, f));
+}
+
+std::string EncodeCachedResponse(const std::string& method,
+                                 const pb::Message& response) {
+  std::string stored = method;
+  stored.push_back('\n');
+  response.AppendToString(&stored);
+  return stored;
+}
+
+bool DecodeCachedResponse(const std::string& method, std::string_view stored,
+                          pb::Message* response) {
+  if (stored.size() <= method.size() || stored.compare(0, method.size(), method) != 0 ||
+      stored[method.size()] != '\n') {
+    return false;
+  }
+  stored.remove_prefix(method.size() + 1);
+  return response->ParseFromArray(stored.data(), static_cast<int>(stored.size()));
+}
+
 BalanceService::BalanceService(
     ServiceLimits limits, std::shared_ptr<balance::storage::ResultCache> cache,
     bool cache_enabled)
@@ -122,6 +195,7 @@ BalanceService::BalanceService(
     return Status::Ok();
   };
   methods_.insert(methods_.begin(), std::move(caps));
+  methods_.push_back(LookupResultMethod());
 }
 
 const MethodSpec* BalanceService::FindMethod(std::string_view name) const {
@@ -221,6 +295,7 @@ Status BalanceService::Call(const MethodSpec& method, pb::Message* request,
     m->GetReflection()->ClearField(
         m, m->GetDescriptor()->FindFieldByName("options"));
   }
+  CanonicalizeSignedZeros(request);
   Status valid = method.normalize(request, limits_);
   if (!valid.ok()) return valid;
   if (ctx.IsCancelled()) {
@@ -232,11 +307,12 @@ Status BalanceService::Call(const MethodSpec& method, pb::Message* request,
   if (use_cache) {
     key = CacheKey(method, *request);
     if (std::optional<std::string> hit = cache_->Get(key)) {
-      if (response->ParseFromString(*hit)) {
+      if (DecodeCachedResponse(method.name, *hit, response)) {
         counters_.hits++;
         outcome->cache = balance::v1::CACHE_STATUS_HIT;
-        if (ResponseMetadata* md = MutableMetadata(response)) {
+        if (ResponseMetadata* md = MutableResponseMetadata(response)) {
           md->set_cache(outcome->cache);
+          md->set_cache_key(key);
         }
         return Status::Ok();
       }
@@ -252,7 +328,7 @@ Status BalanceService::Call(const MethodSpec& method, pb::Message* request,
     response->Clear();
     return s;
   }
-  ResponseMetadata* md = MutableMetadata(response);
+  ResponseMetadata* md = MutableResponseMetadata(response);
   if (md != nullptr) {
     md->set_algorithm_version(kAlgorithmVersion);
     md->set_server_version(kServerVersion);
@@ -260,8 +336,9 @@ Status BalanceService::Call(const MethodSpec& method, pb::Message* request,
   }
   if (!method.cacheable) return Status::Ok();
   if (use_cache) {
-    if (cache_->Put(key, response->SerializeAsString())) {
+    if (cache_->Put(key, EncodeCachedResponse(method.name, *response))) {
       outcome->cache = balance::v1::CACHE_STATUS_MISS;
+      if (md != nullptr) md->set_cache_key(key);
     } else {
       counters_.write_failures++;
       outcome->cache = balance::v1::CACHE_STATUS_UNAVAILABLE;

@@ -35,6 +35,19 @@ struct ServiceCacheCounters {
   std::atomic<uint64_t> hits{0}, misses{0}, bypassed{0}, write_failures{0};
 };
 
+/// The `ResponseMetadata metadata = 15` of an analysis response (null for
+/// messages without one).
+balance::v1::ResponseMetadata* MutableResponseMetadata(google::protobuf::Message* response);
+
+/// Cache values are `method + "\n" + serialized response`, so an entry is
+/// only ever read back as the response type of the method that stored it
+/// (LookupResult takes the method from the client).
+std::string EncodeCachedResponse(const std::string& method,
+                                 const google::protobuf::Message& response);
+/// False when `stored` is not `method`'s entry or does not parse.
+bool DecodeCachedResponse(const std::string& method, std::string_view stored,
+                          google::protobuf::Message* response);
+
 class BalanceService {
  public:
   /// `cache` may be a disabled cache; `cache_enabled` false means --no-cache.
@@ -72,6 +85,8 @@ class BalanceService {
                        const google::protobuf::Message& normalized) const;
 
  private:
+  /// LookupResult (server/service/lookup_result.cc).
+  MethodSpec LookupResultMethod();
   Status Compute(const MethodSpec& method,
                  const google::protobuf::Message& request,
                  google::protobuf::Message* response, const CallContext& ctx);

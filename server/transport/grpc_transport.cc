@@ -89,6 +89,12 @@ class GrpcTransport::Impl final : public balance::v1::BalanceService::Service {
     return Unary("FitStrategyObjectives", c, req, resp);
   }
 
+  grpc::Status LookupResult(grpc::ServerContext* c,
+                            const balance::v1::LookupResultRequest* req,
+                            balance::v1::CohortResult* resp) override {
+    return Unary("LookupResult", c, req, resp);
+  }
+
   grpc::Status ScoreCohort(
       grpc::ServerContext* c,
       grpc::ServerReaderWriter<balance::v1::CohortResult,

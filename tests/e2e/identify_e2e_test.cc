@@ -175,6 +175,102 @@ TEST(IdentifyE2e, NoCacheFlagServesUncached) {
   EXPECT_EQ(x_cache, "UNAVAILABLE");
 }
 
+// -0.0 samples: binary keeps the sign, JSON "-0" reads as 0. Both must be
+// the same request: the JSON call after the gRPC one is a cache hit with the
+// same key and bytes (found when FitDelayedPd's AP trials, theta = -1 * 0,
+// computed twice).
+TEST(IdentifyE2e, NegativeZeroSamplesAreOneRequestOverBothTransports) {
+  TempDir dir;
+  TestServer server(TestConfig(dir.path()));
+  IdentifySystemRequest request = MakeRequest(31);
+  auto* data = request.mutable_recording()->mutable_trials(0)->mutable_data();
+  for (int i = 0; i < 40; ++i) data->Set(i, -0.0);
+  request.set_max_lag(3);
+  ASSERT_NE(server::EncodeJson(request).find("-0"), std::string::npos);
+  auto stub = server.Stub();
+  grpc::ClientContext ctx;
+  IdentifySystemResponse via_grpc;
+  ASSERT_TRUE(stub->IdentifySystem(&ctx, request, &via_grpc).ok());
+  EXPECT_EQ(via_grpc.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
+  auto rest = server.Rest();
+  std::string x_cache;
+  const IdentifySystemResponse via_rest = PostJson(*rest, server::EncodeJson(request), &x_cache);
+  EXPECT_EQ(x_cache, "HIT");
+  EXPECT_EQ(via_rest.metadata().cache_key(), via_grpc.metadata().cache_key());
+  EXPECT_TRUE(SameResult(via_rest, via_grpc));
+}
+
+// A miss returns its cache key; LookupResult with that key gives the same
+// result over gRPC and REST without the samples; a bypass has no key; a
+// wrong, malformed or foreign key is refused with the field named.
+TEST(IdentifyE2e, LookupResultByCacheKeyOverBothTransports) {
+  TempDir dir;
+  TestServer server(TestConfig(dir.path()));
+  auto stub = server.Stub();
+  auto rest = server.Rest();
+  const IdentifySystemRequest request = MakeRequest(21);
+  grpc::ClientContext ctx;
+  IdentifySystemResponse first;
+  ASSERT_TRUE(stub->IdentifySystem(&ctx, request, &first).ok());
+  ASSERT_EQ(first.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
+  const std::string key = first.metadata().cache_key();
+  // The key is the service's SHA-256 of the normalized request.
+  IdentifySystemRequest normalized = request;
+  const auto* method = server.app().service().FindMethod("IdentifySystem");
+  ASSERT_TRUE(method->normalize(&normalized, server.app().service().limits()).ok());
+  EXPECT_EQ(key, server.app().service().CacheKey(*method, normalized));
+
+  balance::v1::LookupResultRequest lookup;
+  lookup.set_method("IdentifySystem");
+  lookup.set_cache_key(key);
+  grpc::ClientContext lctx;
+  balance::v1::CohortResult found;
+  ASSERT_TRUE(stub->LookupResult(&lctx, lookup, &found).ok());
+  ASSERT_TRUE(found.has_identify_system());
+  EXPECT_EQ(found.identify_system().metadata().cache(), balance::v1::CACHE_STATUS_HIT);
+  EXPECT_EQ(found.identify_system().metadata().cache_key(), key);
+  EXPECT_TRUE(SameResult(found.identify_system(), first));
+
+  auto res = rest->Post("/v1:lookupResult", server::EncodeJson(lookup), "application/json");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  balance::v1::CohortResult via_rest;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(res->body, &via_rest).ok());
+  EXPECT_EQ(via_rest.SerializeAsString(), found.SerializeAsString());
+
+  IdentifySystemRequest bypass = request;
+  bypass.mutable_options()->set_bypass_cache(true);
+  grpc::ClientContext bctx;
+  IdentifySystemResponse computed;
+  ASSERT_TRUE(stub->IdentifySystem(&bctx, bypass, &computed).ok());
+  EXPECT_TRUE(computed.metadata().cache_key().empty());
+
+  // A key that was never stored: NOT_FOUND / 404 naming cache_key.
+  balance::v1::LookupResultRequest missing = lookup;
+  missing.set_cache_key(std::string(64, '0'));
+  grpc::ClientContext mctx;
+  balance::v1::CohortResult none;
+  EXPECT_EQ(stub->LookupResult(&mctx, missing, &none).error_code(), grpc::StatusCode::NOT_FOUND);
+  res = rest->Post("/v1:lookupResult", server::EncodeJson(missing), "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  EXPECT_NE(res->body.find("cache_key"), std::string::npos);
+  // The right key under another method's name is not that method's result.
+  balance::v1::LookupResultRequest other = lookup;
+  other.set_method("DesignLqr");
+  grpc::ClientContext octx;
+  EXPECT_EQ(stub->LookupResult(&octx, other, &none).error_code(), grpc::StatusCode::NOT_FOUND);
+  // Malformed key and unknown method: 400 with both fields named.
+  balance::v1::LookupResultRequest bad;
+  bad.set_method("NoSuchMethod");
+  bad.set_cache_key("ABC");
+  res = rest->Post("/v1:lookupResult", server::EncodeJson(bad), "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_NE(res->body.find("\"method\""), std::string::npos) << res->body;
+  EXPECT_NE(res->body.find("\"cache_key\""), std::string::npos) << res->body;
+}
+
 TEST(IdentifyE2e, CohortStreamMatchesUnaryCalls) {
   TempDir dir;
   TestServer server(TestConfig(dir.path()));
