@@ -8,7 +8,8 @@
 // route, after httplib has read the body). The in-process hit cost
 // (BalanceService::Call on a hit: normalize + SHA-256 key + SQLite get +
 // parse, no transport) separates the cache from the wire. Prints
-// p50/p90/p99 in ms.
+// p50/p90/p99 in ms. LookupResult by the returned cache_key is the hit
+// without resending the request.
 #include <Eigen/Dense>  // before httplib.h (<resolv.h> defines _res)
 #include <httplib.h>
 
@@ -115,6 +116,26 @@ int main(int argc, char** argv) {
     return stub->IdentifySystem(&ctx, cached, &out).ok() &&
            out.metadata().cache() == balance::v1::CACHE_STATUS_HIT;
   });
+  {
+    // A client that kept the cache_key of a response fetches it again
+    // without resending the 1.4 MB of samples.
+    grpc::ClientContext ctx;
+    balance::v1::IdentifySystemResponse out;
+    stub->IdentifySystem(&ctx, cached, &out);
+    balance::v1::LookupResultRequest lookup;
+    lookup.set_method("IdentifySystem");
+    lookup.set_cache_key(out.metadata().cache_key());
+    Report("gRPC LookupResult by cache_key (same result)", n, [&] {
+      grpc::ClientContext lctx;
+      balance::v1::CohortResult found;
+      return stub->LookupResult(&lctx, lookup, &found).ok() && found.has_identify_system();
+    });
+    Report("REST JSON LookupResult by cache_key", n, [&] {
+      auto r = rest.Post("/v1:lookupResult", balance::server::EncodeJson(lookup),
+                         "application/json");
+      return r && r->status == 200;
+    });
+  }
   Report("REST JSON IdentifySystem, cache hit", n, [&] {
     auto r = rest.Post("/v1:identifySystem", json_cached, "application/json");
     return r && r->status == 200 && r->get_header_value("X-Cache") == "HIT";
