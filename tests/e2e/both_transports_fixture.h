@@ -55,6 +55,28 @@ class BothTransportsTest : public ::testing::Test {
     return via_grpc;
   }
 
+  // Expects INVALID_ARGUMENT (HTTP 400) whose first violation is `field`,
+  // on both transports.
+  template <class Req, class Resp>
+  void ExpectFieldError(grpc::Status (Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
+                        const std::string& route, const Req& request, const std::string& field) {
+    SCOPED_TRACE(route + " " + field);
+    grpc::ClientContext ctx;
+    Resp out;
+    const grpc::Status gs = (stub_.get()->*method)(&ctx, request, &out);
+    EXPECT_EQ(gs.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << gs.error_message();
+    const auto gv = GrpcFieldViolations(gs);
+    ASSERT_FALSE(gv.empty()) << gs.error_message();
+    EXPECT_EQ(gv[0].first, field) << gv[0].second;
+    auto res = rest_->Post(route, server::EncodeJson(request), "application/json");
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << res->body.substr(0, 400);
+    EXPECT_EQ(RestErrorStatus(res->body), "INVALID_ARGUMENT");
+    const auto rv = RestFieldViolations(res->body);
+    ASSERT_FALSE(rv.empty());
+    EXPECT_EQ(rv[0].first, field);
+  }
+
   TempDir dir_;
   std::unique_ptr<TestServer> server_;
   std::unique_ptr<Stub> stub_;

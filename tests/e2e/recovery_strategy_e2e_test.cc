@@ -20,29 +20,7 @@ namespace {
 using Stub = balance::v1::BalanceService::Stub;
 constexpr double kDegree = M_PI / 180.0;
 
-class RecoveryStrategyE2e : public BothTransportsTest {
- protected:
-  // Expects INVALID_ARGUMENT with a violation of `field` on both transports.
-  template <class Req, class Resp>
-  void ExpectFieldError(grpc::Status (Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
-                        const std::string& route, const Req& request, const std::string& field) {
-    SCOPED_TRACE(field);
-    grpc::ClientContext ctx;
-    Resp out;
-    const grpc::Status gs = (stub_.get()->*method)(&ctx, request, &out);
-    EXPECT_EQ(gs.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << gs.error_message();
-    const auto gv = GrpcFieldViolations(gs);
-    ASSERT_FALSE(gv.empty());
-    EXPECT_EQ(gv[0].first, field);
-    auto res = rest_->Post(route, server::EncodeJson(request), "application/json");
-    ASSERT_TRUE(res);
-    EXPECT_EQ(res->status, 400) << res->body.substr(0, 400);
-    EXPECT_EQ(RestErrorStatus(res->body), "INVALID_ARGUMENT");
-    const auto rv = RestFieldViolations(res->body);
-    ASSERT_FALSE(rv.empty());
-    EXPECT_EQ(rv[0].first, field);
-  }
-};
+class RecoveryStrategyE2e : public BothTransportsTest {};
 
 // A noise-free push recovery of eq. (3) simulated with core/recovery's DDE
 // integrator (RK4, error ~1e-12 rad): quiet standing, a smooth 0.3 s push at

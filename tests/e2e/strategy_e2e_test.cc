@@ -20,6 +20,7 @@
 #include "server/transport/json_codec.h"
 #include "tests/e2e/both_transports_fixture.h"
 #include "tests/e2e/test_server.h"
+#include "tests/strategy/three_link_body.h"
 
 namespace balance::e2e {
 namespace {
@@ -47,41 +48,10 @@ Eigen::Matrix<double, 3, 2> PaperBasis() {
   return b;
 }
 
-// A linearized three-link body (shank, thigh, HAT) about upright, derived in
-// the test from segment data of a plausible 73 kg adult: absolute segment
-// angles phi = L theta, kinetic energy from the COM positions, gravity
-// stiffness G_kk = g (m_k c_k + l_k sum_{i>k} m_i), torques mapped by S.
-// The checks below are relations that hold for any invertible body, so
-// these numbers are a fixture, not a reference.
-struct Body {
-  Eigen::Matrix<double, 6, 6> A_m;
-  Eigen::Matrix<double, 6, 3> B_m;
-};
-Body MakeBody() {
-  const double g = 9.81;
-  const Eigen::Vector3d m(7.0, 16.0, 50.0), l(0.45, 0.45, 0.8), c(0.25, 0.2, 0.3),
-      J(0.12, 0.3, 3.0);
-  Eigen::Matrix3d M = J.asDiagonal();
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < 3; ++i) {
-    Eigen::Vector3d a = Eigen::Vector3d::Zero();
-    for (int k = 0; k < i; ++k) a(k) = l(k);
-    a(i) = c(i);
-    M += m(i) * a * a.transpose();
-    for (int k = 0; k <= i; ++k) G(k, k) += g * m(i) * a(k);
-  }
-  Eigen::Matrix3d L;  // absolute segment angles from joint angles
-  L << 1, 0, 0, 1, 1, 0, 1, 1, 1;
-  Eigen::Matrix3d S;  // generalized forces from joint torques
-  S << 1, -1, 0, 0, 1, -1, 0, 0, 1;
-  const Eigen::Matrix3d Minv = (M * L).inverse();
-  Body body;
-  body.A_m.setZero();
-  body.A_m.topRightCorner<3, 3>().setIdentity();
-  body.A_m.bottomLeftCorner<3, 3>() = Minv * G * L;
-  body.B_m.setZero();
-  body.B_m.bottomRows<3>() = Minv * S;
-  return body;
+// The three-link body of tests/strategy (a fixture: the checks below hold
+// for any invertible body).
+balance::strategy::ThreeLinkModel MakeBody() {
+  return balance::strategy::testing::MakeThreeLinkModel();
 }
 
 class StrategyE2e : public BothTransportsTest {
@@ -91,28 +61,6 @@ class StrategyE2e : public BothTransportsTest {
     if (!Available("AnalyzeStrategies") || !Available("FitStrategyObjectives")) {
       GTEST_SKIP() << "core/strategy not in this build";
     }
-  }
-
-  // Expects INVALID_ARGUMENT (HTTP 400) whose first violation is `field`,
-  // on both transports.
-  template <class Req, class Resp>
-  void ExpectFieldError(grpc::Status (Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
-                        const std::string& route, const Req& request, const std::string& field) {
-    SCOPED_TRACE(route + " " + field);
-    grpc::ClientContext ctx;
-    Resp out;
-    const grpc::Status gs = (stub_.get()->*method)(&ctx, request, &out);
-    EXPECT_EQ(gs.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << gs.error_message();
-    const auto gv = GrpcFieldViolations(gs);
-    ASSERT_FALSE(gv.empty()) << gs.error_message();
-    EXPECT_EQ(gv[0].first, field) << gv[0].second;
-    auto res = rest_->Post(route, server::EncodeJson(request), "application/json");
-    ASSERT_TRUE(res);
-    EXPECT_EQ(res->status, 400) << res->body.substr(0, 400);
-    EXPECT_EQ(RestErrorStatus(res->body), "INVALID_ARGUMENT");
-    const auto rv = RestFieldViolations(res->body);
-    ASSERT_FALSE(rv.empty());
-    EXPECT_EQ(rv[0].first, field);
   }
 };
 
@@ -129,7 +77,7 @@ balance::v1::AnalyzeStrategiesRequest Analysis(double mu, double sigma, double d
 }
 
 balance::v1::AnalyzeStrategiesRequest WithTorques(balance::v1::AnalyzeStrategiesRequest r) {
-  const Body body = MakeBody();
+  const balance::strategy::ThreeLinkModel body = MakeBody();
   r.set_include_joint_torques(true);
   *r.mutable_body_model()->mutable_state_matrix() = Msg(body.A_m);
   *r.mutable_body_model()->mutable_input_matrix() = Msg(body.B_m);
@@ -154,7 +102,7 @@ balance::v1::KalmanEstimatorRequest Sensors() {
 TEST_F(StrategyE2e, JointTorquesMoveTheBodyAlongTheResponseWithTheKneeStraight) {
   const double mu = 0.99, sigma = 2.0, h = 0.001;
   const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, WithTorques(Analysis(mu, sigma, h)));
-  const Body body = MakeBody();
+  const balance::strategy::ThreeLinkModel body = MakeBody();
   const Eigen::MatrixXd K_r = Mat(out.gain());
   ASSERT_EQ(K_r.rows(), 2);
   ASSERT_EQ(K_r.cols(), 4);
