@@ -11,6 +11,7 @@
 
 #if BID_HAVE_IDENTIFICATION
 #include "core/identification/estimators.h"
+#include "core/identification/floquet.h"
 #include "core/identification/mvar.h"
 #endif
 #if BID_HAVE_CONTROL
@@ -120,6 +121,9 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
                   {FieldViolation{"plant", "controller gains not available"}});
 #endif
   }
+  if (r->poincare_sections() && r->estimator() != balance::v1::ESTIMATOR_CR) {
+    v.Add("poincare_sections", "the Floquet multiplier (App. 5) uses ESTIMATOR_CR");
+  }
   if (r->jackknife() && r->recording().trials_size() < 2) {
     v.Add("jackknife", "needs at least 2 trials");
   }
@@ -178,7 +182,19 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
   id::Estimate e;
   switch (r.estimator()) {
     case balance::v1::ESTIMATOR_CR:
-      e = id::EstimateCr(data, options);
+      if (r.poincare_sections()) {
+        // App. 5: the CR(m) return map and its largest-modulus eigenvalue.
+        id::FloquetResult f = id::EstimateFloquetMultiplier(data, options);
+        auto* fm = out->mutable_floquet();
+        fm->mutable_multiplier()->set_real(f.multiplier.real());
+        fm->mutable_multiplier()->set_imag(f.multiplier.imag());
+        fm->set_modulus(f.modulus);
+        fm->set_modulus_standard_error(f.modulus_standard_error);
+        fm->set_orbitally_stable(f.modulus < 1.0);
+        e = std::move(f.map);
+      } else {
+        e = id::EstimateCr(data, options);
+      }
       break;
     case balance::v1::ESTIMATOR_CR_SINGLE_LAG:
       e = id::EstimateCrAtLag(data, static_cast<int>(r.max_lag()), options);

@@ -1,7 +1,10 @@
 // IdentifySystem end to end: the same request over gRPC, REST JSON and REST
 // protobuf gives identical results; cache miss then hit, independent of the
 // encoding and field order, surviving a restart.
+#include <cmath>
 #include <complex>
+
+#include <Eigen/Eigenvalues>
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -173,6 +176,51 @@ TEST(IdentifyE2e, NoCacheFlagServesUncached) {
   EXPECT_EQ(x_cache, "UNAVAILABLE");
   PostJson(*rest, server::EncodeJson(MakeRequest()), &x_cache);
   EXPECT_EQ(x_cache, "UNAVAILABLE");
+}
+
+// App. 5 over the API: Poincare-section states of 12 "cycles" recordings
+// from a known return map A_p (multiplier 0.6 +- 0.3i, modulus 0.6708).
+// The reported multiplier is the largest-modulus eigenvalue of the returned
+// CR(m) map (second computation, 1e-12) and lies within 4 jackknife SEs of
+// the truth (a ~1e-4 false-alarm rate for a normal estimate).
+TEST(IdentifyE2e, FloquetMultiplierOfPoincareSections) {
+  TempDir dir;
+  TestServer server(TestConfig(dir.path()));
+  Eigen::MatrixXd Ap(2, 2);
+  Ap << 0.6, 0.3, -0.3, 0.6;
+  IdentifySystemRequest r;
+  *r.mutable_recording() = SimulateAr1(Ap, 12, 300, 41);
+  r.set_poincare_sections(true);
+  r.set_jackknife(true);
+  auto stub = server.Stub();
+  grpc::ClientContext ctx;
+  IdentifySystemResponse out;
+  ASSERT_TRUE(stub->IdentifySystem(&ctx, r, &out).ok());
+  ASSERT_TRUE(out.has_floquet());
+  const auto& f = out.floquet();
+  Eigen::MatrixXd A(2, 2);
+  for (int i = 0; i < 4; ++i) A(i / 2, i % 2) = out.closed_loop().data(i);
+  const double largest = A.eigenvalues().cwiseAbs().maxCoeff();
+  EXPECT_NEAR(f.modulus(), largest, 1e-12);
+  EXPECT_NEAR(std::hypot(f.multiplier().real(), f.multiplier().imag()), f.modulus(), 1e-12);
+  ASSERT_TRUE(std::isfinite(f.modulus_standard_error()));
+  EXPECT_GT(f.modulus_standard_error(), 0.0);
+  EXPECT_NEAR(f.modulus(), std::hypot(0.6, 0.3), 4 * f.modulus_standard_error());
+  EXPECT_TRUE(f.orbitally_stable());
+
+  // Over REST the same bytes; with OLS the flag is refused by name.
+  auto rest = server.Rest();
+  IdentifySystemRequest again = r;
+  std::string x_cache;
+  const IdentifySystemResponse via_rest = PostJson(*rest, server::EncodeJson(again), &x_cache);
+  EXPECT_TRUE(SameResult(via_rest, out));
+  r.set_estimator(balance::v1::ESTIMATOR_OLS);
+  auto res = rest->Post("/v1:identifySystem", server::EncodeJson(r), "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  const auto violations = RestFieldViolations(res->body);
+  ASSERT_FALSE(violations.empty());
+  EXPECT_EQ(violations[0].first, "poincare_sections");
 }
 
 // -0.0 samples: binary keeps the sign, JSON "-0" reads as 0. Both must be
