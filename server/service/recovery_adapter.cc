@@ -12,6 +12,7 @@
 #include "core/recovery/pendulum_model.h"
 #include "core/recovery/recovery_fit.h"
 #include "core/recovery/subject_summary.h"
+#include "core/recovery/tilt_angle.h"
 #endif
 
 namespace balance::server {
@@ -19,6 +20,38 @@ namespace {
 
 using balance::v1::FitDelayedPdRequest;
 using balance::v1::FitDelayedPdResponse;
+
+constexpr int kMarkers = 5;  // ankle, knee, hip, shoulder, head (eq. 9)
+
+// Shape, finiteness and the "above the ankle" rule of eq. (9), so that a
+// bad marker set is named before the core sees it.
+void CheckMarkers(const balance::v1::SagittalMarkers& m, const std::string& field,
+                  Violations* v) {
+  if (m.x_size() != m.z_size()) {
+    v->Add(Path(field, "z"), "must have as many values as x");
+    return;
+  }
+  if (m.x_size() % kMarkers != 0) {
+    v->Add(Path(field, "x"), "must hold 5 values (ankle, knee, hip, shoulder, head) per sample");
+    return;
+  }
+  if (m.x_size() / kMarkers < 16) v->Add(Path(field, "x"), "needs at least 16 samples");
+  for (int k = 0; k < m.x_size(); ++k) {
+    if (!std::isfinite(m.x(k)) || !std::isfinite(m.z(k))) {
+      v->Add(Path(field, std::isfinite(m.x(k)) ? "z" : "x"),
+             "every coordinate must be finite (NaN/Infinity rejected)");
+      return;
+    }
+  }
+  for (int t = 0; t < m.z_size() / kMarkers; ++t) {
+    for (int i = 1; i < kMarkers; ++i) {
+      if (!(m.z(kMarkers * t + i) > m.z(kMarkers * t))) {
+        v->Add(Path(field, "z"), "every marker must be above the ankle (z_i > z_0, eq. 9)");
+        return;
+      }
+    }
+  }
+}
 
 Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   Violations v;
@@ -30,12 +63,20 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   for (int i = 0; i < r->trials_size() && v.empty(); ++i) {
     const auto& t = r->trials(i);
     const std::string field = Index("trials", i);
-    total += t.tilt_rad_size();
-    if (t.tilt_rad_size() < 16) v.Add(Path(field, "tilt_rad"), "needs at least 16 samples");
-    for (double x : t.tilt_rad()) {
-      if (!std::isfinite(x)) {
-        v.Add(Path(field, "tilt_rad"), "every sample must be finite (NaN/Infinity rejected)");
-        break;
+    if (t.has_markers()) {
+      if (t.tilt_rad_size() != 0) {
+        v.Add(Path(field, "markers"), "give either tilt_rad or markers, not both");
+      }
+      total += static_cast<uint64_t>(t.markers().x_size()) + t.markers().z_size();
+      CheckMarkers(t.markers(), Path(field, "markers"), &v);
+    } else {
+      total += t.tilt_rad_size();
+      if (t.tilt_rad_size() < 16) v.Add(Path(field, "tilt_rad"), "needs at least 16 samples");
+      for (double x : t.tilt_rad()) {
+        if (!std::isfinite(x)) {
+          v.Add(Path(field, "tilt_rad"), "every sample must be finite (NaN/Infinity rejected)");
+          break;
+        }
       }
     }
     if (!balance::v1::PushDirection_IsValid(t.direction())) {
@@ -87,13 +128,20 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
     if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
     const auto& t = r.trials(i);
     rc::RecoveryRecording rec;
-    rec.theta_rad = Eigen::Map<const Eigen::VectorXd>(t.tilt_rad().data(), t.tilt_rad_size());
-    rec.time_s = Eigen::VectorXd::LinSpaced(t.tilt_rad_size(), 0.0,
-                                            r.sample_period_s() * (t.tilt_rad_size() - 1));
+    if (t.has_markers()) {
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, kMarkers, Eigen::RowMajor>;
+      const Eigen::Index n = t.markers().x_size() / kMarkers;
+      rec.theta_rad = rc::ComputeTiltAngle(Eigen::Map<const RowMajor>(t.markers().x().data(), n, kMarkers),
+                                           Eigen::Map<const RowMajor>(t.markers().z().data(), n, kMarkers));
+    } else {
+      rec.theta_rad = Eigen::Map<const Eigen::VectorXd>(t.tilt_rad().data(), t.tilt_rad_size());
+    }
+    const Eigen::Index samples = rec.theta_rad.size();
+    rec.time_s = Eigen::VectorXd::LinSpaced(samples, 0.0, r.sample_period_s() * (samples - 1));
     rc::RecoveryFitOptions o = options;
     if (t.t1_s() > 0) o.window.max_excursion_time_s = t.t1_s();
     rc::RecoveryFit fit;
-    const std::string field = Path(Index("trials", i), "tilt_rad");
+    const std::string field = Path(Index("trials", i), t.has_markers() ? "markers" : "tilt_rad");
     try {
       fit = rc::FitRecovery(rec, a, o);
     } catch (const balance::InvalidInput& e) {

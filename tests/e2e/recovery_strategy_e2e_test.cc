@@ -96,6 +96,48 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdRecoversSimulatedParameters) {
   }
 }
 
+// Markers instead of tilt (eqs. 9-10): a straight body at angle theta with
+// the markers at 0.5, 0.95, 1.45 and 1.7 m along it from an ankle at
+// (0.05, 0.08) m gives atan((x_i - x_0) / (z_i - z_0)) = theta for every
+// segment, so the fit from markers equals the fit from the tilt up to the
+// rounding of atan(tan theta) (~1e-16 rad; 1e-9 relative on p, d, tau).
+TEST_F(RecoveryStrategyE2e, FitDelayedPdFromMarkersEqualsFitFromTilt) {
+  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
+  balance::v1::FitDelayedPdRequest from_tilt;
+  from_tilt.set_sample_period_s(1.0 / 120.0);
+  from_tilt.set_a_per_s2(0.75);
+  *from_tilt.add_trials() = SimulatedRecovery(0.75, 5.4, 3.6, 0.2, 1.0, balance::v1::PUSH_DIRECTION_PA);
+  from_tilt.mutable_options()->set_bypass_cache(true);
+  balance::v1::FitDelayedPdRequest from_markers = from_tilt;
+  auto* trial = from_markers.mutable_trials(0);
+  const double along[] = {0.0, 0.5, 0.95, 1.45, 1.7};
+  for (double theta : from_tilt.trials(0).tilt_rad()) {
+    for (double l : along) {
+      trial->mutable_markers()->add_x(0.05 + l * std::sin(theta));
+      trial->mutable_markers()->add_z(0.08 + l * std::cos(theta));
+    }
+  }
+  trial->clear_tilt_rad();
+  const auto a = Both(&Stub::FitDelayedPd, "/v1:fitDelayedPd", from_tilt);
+  const auto b = Both(&Stub::FitDelayedPd, "/v1:fitDelayedPd", from_markers);
+  ASSERT_EQ(a.fits_size(), 1);
+  ASSERT_EQ(b.fits_size(), 1);
+  EXPECT_NEAR(b.fits(0).tau_s(), a.fits(0).tau_s(), 1e-9 * a.fits(0).tau_s());
+  EXPECT_NEAR(b.fits(0).p_per_s2(), a.fits(0).p_per_s2(), 1e-9 * a.fits(0).p_per_s2());
+  EXPECT_NEAR(b.fits(0).d_per_s(), a.fits(0).d_per_s(), 1e-9 * a.fits(0).d_per_s());
+
+  // A shoulder below the ankle, a ragged set, both kinds at once: named.
+  balance::v1::FitDelayedPdRequest bad = from_markers;
+  bad.mutable_trials(0)->mutable_markers()->set_z(3, 0.0);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", bad, "trials[0].markers.z");
+  bad = from_markers;
+  bad.mutable_trials(0)->mutable_markers()->mutable_x()->RemoveLast();
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", bad, "trials[0].markers.z");
+  bad = from_markers;
+  bad.mutable_trials(0)->add_tilt_rad(0.0);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", bad, "trials[0].markers");
+}
+
 TEST_F(RecoveryStrategyE2e, FitDelayedPdErrorsNameTheField) {
   if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   balance::v1::FitDelayedPdRequest good;
