@@ -124,6 +124,10 @@ void CheckEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
       }
     }
   }
+  if (!std::isfinite(e->sample_period_s()) || e->sample_period_s() < 0 ||
+      e->sample_period_s() > 1.0) {
+    v->Add("estimator.sample_period_s", "must be 0 (continuous only) or in (0, 1] s");
+  }
   if (CheckMatrix(e->sensor_noise_psd(), v_field, p, p, true, v) && c_ok) {
     const Eigen::MatrixXd V = ToEigen(e->sensor_noise_psd());
     if (!IsSymmetric(V) || Eigen::LLT<Eigen::MatrixXd>(V).info() != Eigen::Success) {
@@ -220,6 +224,25 @@ Status ComputeEstimator(const balance::v1::KalmanEstimatorRequest& e,
   out->set_relative_residual(k.relative_residual);
   FromEigen(model.A, out->mutable_state_matrix());
   FromEigen(model.B, out->mutable_input_matrix());
+  if (e.sample_period_s() > 0) {
+    auto* d = out->mutable_discrete();
+    st::SampledNoiseModel sampled;
+    st::DiscreteKalmanFilterSolution dk;
+    s = OnField("estimator.sample_period_s", [&] {
+      sampled = st::SampleNoiseModel(model.A, model.W, model.V, e.sample_period_s());
+      dk = st::SteadyStateDiscreteKalmanFilter(sampled.A, model.C, sampled.W, sampled.V);
+    });
+    if (!s.ok()) return s;
+    FromEigen(sampled.A, d->mutable_state_matrix());
+    FromEigen(sampled.W, d->mutable_process_noise_covariance());
+    FromEigen(sampled.V, d->mutable_sensor_noise_covariance());
+    FromEigen(dk.predicted_covariance, d->mutable_predicted_covariance());
+    FromEigen(dk.filtered_covariance, d->mutable_filtered_covariance());
+    FromEigen(dk.innovation_covariance, d->mutable_innovation_covariance());
+    FromEigen(dk.filter_gain, d->mutable_filter_gain());
+    FromEigen(dk.predictor_gain, d->mutable_predictor_gain());
+    d->set_relative_residual(dk.relative_residual);
+  }
   return Status::Ok();
 }
 

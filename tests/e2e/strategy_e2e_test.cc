@@ -265,6 +265,66 @@ TEST_F(StrategyE2e, KalmanEstimatorSolvesTheFilterRiccatiEquation) {
   EXPECT_LT((Bs.leftCols(2) - (B - Mat(s.gain()) * D)).norm(), 1e-12 * B.norm());
 }
 
+// The sampled filter: A_d = expm(A_r T) exactly (A_r^2 = 0, so expm is
+// I + A_r T), W_d by the closed form of int_0^T expm(A s) W expm(A' s) ds
+// for this nilpotent A, V_d = V / T; the returned P solves the DARE
+// evaluated here; and as T -> 0 the predicted covariance tends to the
+// continuous P (the discrete filter converges to Kalman-Bucy; error O(T)).
+TEST_F(StrategyE2e, DiscreteKalmanFilterSolvesTheSampledDare) {
+  auto request = Analysis(0.99, 1.0, 0.005);
+  request.clear_initial_angles_rad();
+  *request.mutable_estimator() = Sensors();
+  const double T = 0.01;
+  request.mutable_estimator()->set_sample_period_s(T);
+  const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, request).estimator();
+  ASSERT_TRUE(out.has_discrete());
+  const auto& d = out.discrete();
+  const Eigen::MatrixXd A = Mat(out.state_matrix());
+  const Eigen::MatrixXd C = Mat(request.estimator().output_matrix());
+  const Eigen::MatrixXd W = Mat(request.estimator().process_noise_psd());
+  const Eigen::MatrixXd V = Mat(request.estimator().sensor_noise_psd());
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd Ad = Mat(d.state_matrix());
+  EXPECT_LT((Ad - (I + A * T)).norm(), 1e-14);
+  // expm(A s) = I + A s: W_d = W T + (A W + W A') T^2/2 + A W A' T^3/3.
+  const Eigen::MatrixXd Wd_expected =
+      W * T + (A * W + W * A.transpose()) * T * T / 2 + A * W * A.transpose() * T * T * T / 3;
+  EXPECT_LT((Mat(d.process_noise_covariance()) - Wd_expected).norm(), 1e-12 * Wd_expected.norm());
+  EXPECT_LT((Mat(d.sensor_noise_covariance()) - V / T).norm(), 1e-12 * (V / T).norm());
+
+  const Eigen::MatrixXd P = Mat(d.predicted_covariance());
+  const Eigen::MatrixXd Wd = Mat(d.process_noise_covariance());
+  const Eigen::MatrixXd Vd = Mat(d.sensor_noise_covariance());
+  const Eigen::MatrixXd S = C * P * C.transpose() + Vd;
+  EXPECT_LT((Mat(d.innovation_covariance()) - S).norm(), 1e-10 * S.norm());
+  const Eigen::MatrixXd M = P * C.transpose() * S.inverse();
+  EXPECT_LT((Mat(d.filter_gain()) - M).norm(), 1e-9 * M.norm());
+  EXPECT_LT((Mat(d.predictor_gain()) - Ad * M).norm(), 1e-9 * (Ad * M).norm());
+  // DARE residual relative to its terms (the solver reports ~1e-15).
+  const Eigen::MatrixXd quad = Ad * P * C.transpose() * S.inverse() * C * P * Ad.transpose();
+  const Eigen::MatrixXd residual = Ad * P * Ad.transpose() - quad + Wd - P;
+  EXPECT_LT(residual.norm(), 1e-9 * ((Ad * P * Ad.transpose()).norm() + quad.norm() + Wd.norm()));
+  EXPECT_LT((Mat(d.filtered_covariance()) - (P - M * C * P)).norm(), 1e-9 * P.norm());
+  // Convergence to Kalman-Bucy: error shrinks ~linearly with T.
+  auto gap = [&](double period) {
+    auto r = request;
+    r.mutable_estimator()->set_sample_period_s(period);
+    r.mutable_options()->set_bypass_cache(true);
+    grpc::ClientContext ctx;
+    balance::v1::AnalyzeStrategiesResponse resp;
+    EXPECT_TRUE(stub_->AnalyzeStrategies(&ctx, r, &resp).ok());
+    const Eigen::MatrixXd Pc = Mat(resp.estimator().covariance());
+    return (Mat(resp.estimator().discrete().predicted_covariance()) - Pc).norm() / Pc.norm();
+  };
+  const double g1 = gap(1e-3), g2 = gap(1e-4);
+  EXPECT_LT(g1, 0.05);
+  EXPECT_LT(g2, 0.3 * g1);  // O(T): a tenfold smaller T cuts the gap >= 3x
+
+  auto bad = request;
+  bad.mutable_estimator()->set_sample_period_s(2.0);
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, bad, "estimator.sample_period_s");
+}
+
 TEST_F(StrategyE2e, FitRecoversTheObjectiveOfAnAnalyzedResponse) {
   // Off the multi-start grid (mu 0.985, sigma 2.5) and with phi != 0, so
   // the fit must move and phi must reach the model on both methods.
