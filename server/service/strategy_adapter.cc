@@ -80,7 +80,63 @@ void CheckBodyModel(const balance::v1::ThreeLinkModel& m, Violations* v) {
 // conditions for a stabilizing filter Riccati solution on A_r (all poles at
 // 0): (A_r, C) observable and (A_r, W^1/2) controllable. Zero D is dropped
 // so that an explicit zero and an absent D share a cache entry.
+constexpr int kMaxSensorStates = 12;
+
+// eq. (A.2) inputs: shapes and finiteness here, detectability of the
+// augmented pair by the core's CARE (reported on `estimator`).
+void CheckSensorEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
+  const std::string f = "estimator.sensor_dynamics";
+  const auto& s = e->sensor_dynamics();
+  if (!IsEmpty(e->output_matrix())) {
+    v->Add("estimator.output_matrix", "must be empty when sensor_dynamics is set (use its output_matrix)");
+  }
+  if (!IsEmpty(e->feedthrough_matrix())) {
+    v->Add("estimator.feedthrough_matrix", "must be empty when sensor_dynamics is set");
+  }
+  const bool a_ok = CheckMatrix(s.state_matrix(), f + ".state_matrix", -1, -1, true, v) &&
+                    s.state_matrix().rows() == s.state_matrix().cols();
+  if (!a_ok || s.state_matrix().rows() > static_cast<uint32_t>(kMaxSensorStates)) {
+    v->Add(f + ".state_matrix", "must be square, 1 to 12 sensor states");
+    return;
+  }
+  const int q = static_cast<int>(s.state_matrix().rows());
+  CheckMatrix(s.input_matrix(), f + ".input_matrix", q, 4, true, v);
+  const bool c_ok = CheckMatrix(s.output_matrix(), f + ".output_matrix", -1, q, true, v);
+  if (!c_ok || s.output_matrix().rows() > static_cast<uint32_t>(kMaxSensors)) {
+    if (c_ok) v->Add(f + ".output_matrix", "must have at most 16 rows (sensors)");
+    return;
+  }
+  const int p = static_cast<int>(s.output_matrix().rows());
+  if (!IsEmpty(s.feedthrough_matrix())) {
+    CheckMatrix(s.feedthrough_matrix(), f + ".feedthrough_matrix", p, 4, false, v);
+  }
+  const std::string w_field = "estimator.process_noise_psd";
+  if (CheckMatrix(e->process_noise_psd(), w_field, 4 + q, 4 + q, true, v)) {
+    const Eigen::MatrixXd W = ToEigen(e->process_noise_psd());
+    if (!IsSymmetric(W) ||
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(W, Eigen::EigenvaluesOnly).eigenvalues()(0) <
+            -1e-12 * std::max(1.0, W.norm())) {
+      v->Add(w_field, "must be symmetric positive semi-definite ((4 + q) x (4 + q) over [x_r; x_s])");
+    }
+  }
+  const std::string v_field = "estimator.sensor_noise_psd";
+  if (CheckMatrix(e->sensor_noise_psd(), v_field, p, p, true, v)) {
+    const Eigen::MatrixXd V = ToEigen(e->sensor_noise_psd());
+    if (!IsSymmetric(V) || Eigen::LLT<Eigen::MatrixXd>(V).info() != Eigen::Success) {
+      v->Add(v_field, "must be symmetric positive definite");
+    }
+  }
+}
+
 void CheckEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
+  if (!std::isfinite(e->sample_period_s()) || e->sample_period_s() < 0 ||
+      e->sample_period_s() > 1.0) {
+    v->Add("estimator.sample_period_s", "must be 0 (continuous only) or in (0, 1] s");
+  }
+  if (e->has_sensor_dynamics()) {
+    CheckSensorEstimator(e, v);
+    return;
+  }
   const std::string c_field = "estimator.output_matrix";
   const std::string d_field = "estimator.feedthrough_matrix";
   const std::string w_field = "estimator.process_noise_psd";
@@ -123,10 +179,6 @@ void CheckEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
                         "(e.g. noise on both joint accelerations)");
       }
     }
-  }
-  if (!std::isfinite(e->sample_period_s()) || e->sample_period_s() < 0 ||
-      e->sample_period_s() > 1.0) {
-    v->Add("estimator.sample_period_s", "must be 0 (continuous only) or in (0, 1] s");
   }
   if (CheckMatrix(e->sensor_noise_psd(), v_field, p, p, true, v) && c_ok) {
     const Eigen::MatrixXd V = ToEigen(e->sensor_noise_psd());
@@ -206,12 +258,30 @@ Status ComputeEstimator(const balance::v1::KalmanEstimatorRequest& e,
                         const st::StrategySpace& space,
                         balance::v1::KalmanEstimatorResponse* out) {
   st::EstimatorModel model;  // designed on eq. (8) (App. A.B)
-  model.A = space.A_r;
-  model.B = space.B_r;
-  model.C = ToEigen(e.output_matrix());
-  model.D = IsEmpty(e.feedthrough_matrix())
-                ? Eigen::MatrixXd::Zero(model.C.rows(), model.B.cols())
-                : ToEigen(e.feedthrough_matrix());
+  if (e.has_sensor_dynamics()) {
+    const auto& sd = e.sensor_dynamics();
+    const Eigen::MatrixXd C_s = ToEigen(sd.output_matrix());
+    const Eigen::MatrixXd D_s = IsEmpty(sd.feedthrough_matrix())
+                                    ? Eigen::MatrixXd::Zero(C_s.rows(), 4)
+                                    : ToEigen(sd.feedthrough_matrix());
+    st::SensorAugmentedSystem aug;
+    Status s = OnField("estimator.sensor_dynamics", [&] {
+      aug = st::AugmentWithSensorDynamics(space.A_r, space.B_r, ToEigen(sd.state_matrix()),
+                                          ToEigen(sd.input_matrix()), C_s, D_s);  // eq. (A.2)
+    });
+    if (!s.ok()) return s;
+    model.A = aug.A;
+    model.B = aug.B;
+    model.C = aug.C;
+    model.D = aug.D;
+  } else {
+    model.A = space.A_r;
+    model.B = space.B_r;
+    model.C = ToEigen(e.output_matrix());
+    model.D = IsEmpty(e.feedthrough_matrix())
+                  ? Eigen::MatrixXd::Zero(model.C.rows(), model.B.cols())
+                  : ToEigen(e.feedthrough_matrix());
+  }
   model.W = ToEigen(e.process_noise_psd());
   model.V = ToEigen(e.sensor_noise_psd());
   st::KalmanFilterSolution k;

@@ -265,6 +265,58 @@ TEST_F(StrategyE2e, KalmanEstimatorSolvesTheFilterRiccatiEquation) {
   EXPECT_LT((Bs.leftCols(2) - (B - Mat(s.gain()) * D)).norm(), 1e-12 * B.norm());
 }
 
+// Sensor dynamics (eqs. A.1-A.2): both angle sensors behind 50 ms
+// first-order lags. The server's model is the augmented [A_r 0; B_s A_s],
+// [B_r; 0] built here; its P solves the filter Riccati equation with
+// C = [D_s C_s], and the error dynamics A - L C are stable.
+TEST_F(StrategyE2e, KalmanEstimatorWithSensorDynamicsUsesTheAugmentedModel) {
+  auto request = Analysis(0.99, 1.0, 0.005);
+  request.clear_initial_angles_rad();
+  const double lag = 0.05;
+  Eigen::MatrixXd A_s = -Eigen::MatrixXd::Identity(2, 2) / lag;
+  Eigen::MatrixXd B_s = Eigen::MatrixXd::Zero(2, 4);
+  B_s(0, 0) = B_s(1, 1) = 1.0 / lag;
+  const Eigen::MatrixXd C_s = Eigen::MatrixXd::Identity(2, 2);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(6, 6);
+  W.block<2, 2>(2, 2) << 0.5, 0.1, 0.1, 2.0;
+  const Eigen::MatrixXd V = Eigen::Vector2d(1e-4, 2e-4).asDiagonal();
+  auto* e = request.mutable_estimator();
+  *e->mutable_sensor_dynamics()->mutable_state_matrix() = Msg(A_s);
+  *e->mutable_sensor_dynamics()->mutable_input_matrix() = Msg(B_s);
+  *e->mutable_sensor_dynamics()->mutable_output_matrix() = Msg(C_s);
+  *e->mutable_process_noise_psd() = Msg(W);
+  *e->mutable_sensor_noise_psd() = Msg(V);
+  const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, request).estimator();
+  const Eigen::MatrixXd A = Mat(out.state_matrix()), B = Mat(out.input_matrix());
+  ASSERT_EQ(A.rows(), 6);
+  Eigen::MatrixXd A_expected = Eigen::MatrixXd::Zero(6, 6);
+  A_expected.block<2, 2>(0, 2).setIdentity();
+  A_expected.block<2, 4>(4, 0) = B_s;
+  A_expected.block<2, 2>(4, 4) = A_s;
+  EXPECT_TRUE(A == A_expected) << A;
+  Eigen::MatrixXd B_expected = Eigen::MatrixXd::Zero(6, 2);
+  B_expected.row(2) = PaperBasis().row(0);
+  B_expected.row(3) = PaperBasis().row(2);
+  EXPECT_TRUE(B == B_expected) << B;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2, 6);
+  C.rightCols(2) = C_s;  // [D_s C_s] with D_s = 0
+  const Eigen::MatrixXd P = Mat(out.covariance()), L = Mat(out.gain());
+  ASSERT_EQ(P.rows(), 6);
+  const Eigen::MatrixXd quad = P * C.transpose() * V.inverse() * C * P;
+  const Eigen::MatrixXd residual = A * P + P * A.transpose() - quad + W;
+  const double scale = 2 * (A * P).norm() + quad.norm() + W.norm();
+  EXPECT_LT(residual.norm(), 1e-10 * scale);
+  EXPECT_LT((L - P * C.transpose() * V.inverse()).norm(), 1e-9 * L.norm());
+  EXPECT_LT((A - L * C).eigenvalues().real().maxCoeff(), 0.0);
+
+  auto both = request;
+  *both.mutable_estimator()->mutable_output_matrix() = Msg(Eigen::MatrixXd::Identity(4, 4));
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, both, "estimator.output_matrix");
+  auto small_w = request;
+  *small_w.mutable_estimator()->mutable_process_noise_psd() = Msg(Eigen::MatrixXd::Identity(4, 4));
+  ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, small_w, "estimator.process_noise_psd");
+}
+
 // The sampled filter: A_d = expm(A_r T) exactly (A_r^2 = 0, so expm is
 // I + A_r T), W_d by the closed form of int_0^T expm(A s) W expm(A' s) ds
 // for this nilpotent A, V_d = V / T; the returned P solves the DARE
