@@ -67,22 +67,7 @@ double CramerRaoTauSd(const Case& c, std::optional<double> t1, bool free_state) 
   // corrupts J (measured: bound at tau = 0.10 s 1.5 ms instead of 5.8 ms).
   // At 1 ms the bound is independent of the difference step (1e-5..1e-3).
   o.max_step_s = 1e-3;
-  const double x[3] = {trial.p, trial.d, trial.tau};
-  const double step[3] = {1e-3, 1e-3, 1e-5};
-  Eigen::MatrixXd jacobian;
-  for (int i = 0; i < 3; ++i) {
-    double plus[3] = {x[0], x[1], x[2]}, minus[3] = {x[0], x[1], x[2]};
-    plus[i] += step[i];
-    minus[i] -= step[i];
-    const Eigen::VectorXd a = SimulateOutputErrorWindow(s, trial.a, plus[0], plus[1], plus[2], o);
-    const Eigen::VectorXd b = SimulateOutputErrorWindow(s, trial.a, minus[0], minus[1], minus[2], o);
-    if (i == 0) jacobian.resize(a.size(), 3);
-    jacobian.col(i) = (a - b) / (2.0 * step[i]);
-  }
-  const Eigen::Matrix3d cov =
-      std::pow(trial.noise_sd_rad == 0.0 ? 0.02 * kDegree : trial.noise_sd_rad, 2) *
-      (jacobian.transpose() * jacobian).inverse();
-  return std::sqrt(cov(2, 2));
+  return DelayCramerRaoSd(s, trial.a, trial.p, trial.d, trial.tau, 0.02 * kDegree, o);
 }
 
 double DetectedT1(const Case& c) {

@@ -172,11 +172,7 @@ DelayRefinementSummary RefineDelayedPdFit(const PreparedRecovery& prepared,
   out.d = x[1];
   out.tau_s = x[2];
   out.residual_constant = c[0];
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.iterations = static_cast<int>(summary.iterations.size());
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.ceres_report = summary.BriefReport();
+  internal::CopySolverOutcome(summary, &out);
   return out;
 }
 

@@ -16,4 +16,14 @@ inline ceres::Solver::Options SmallProblemSolverOptions(int max_iterations) {
   return options;
 }
 
+/// Copies the outcome fields both refinement summaries share.
+template <class RefinementSummary>
+void CopySolverOutcome(const ceres::Solver::Summary& summary, RefinementSummary* out) {
+  out->initial_cost = summary.initial_cost;
+  out->final_cost = summary.final_cost;
+  out->iterations = static_cast<int>(summary.iterations.size());
+  out->converged = summary.termination_type == ceres::CONVERGENCE;
+  out->ceres_report = summary.BriefReport();
+}
+
 }  // namespace balance::recovery::internal

@@ -311,12 +311,32 @@ OutputErrorFitSummary FitOutputError(const PreparedRecovery& prepared, double a,
 
   OutputErrorFitSummary out;
   SimulateOutputErrorWindow(prepared, a, x[0], x[1], x[2], options, &out);
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.iterations = static_cast<int>(summary.iterations.size());
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.ceres_report = summary.BriefReport();
+  internal::CopySolverOutcome(summary, &out);
   return out;
+}
+
+double DelayCramerRaoSd(const PreparedRecovery& prepared, double a, double p, double d,
+                        double tau_s, double noise_sd_rad,
+                        const OutputErrorFitOptions& options) {
+  Require(std::isfinite(noise_sd_rad) && noise_sd_rad > 0, "DelayCramerRaoSd",
+          "noise_sd_rad must be finite and > 0");
+  const double x[3] = {p, d, tau_s};
+  const double step[3] = {1e-3, 1e-3, 1e-5};
+  Eigen::MatrixXd jacobian;
+  for (int i = 0; i < 3; ++i) {
+    double plus[3] = {x[0], x[1], x[2]}, minus[3] = {x[0], x[1], x[2]};
+    plus[i] += step[i];
+    minus[i] -= step[i];
+    const Eigen::VectorXd up =
+        SimulateOutputErrorWindow(prepared, a, plus[0], plus[1], plus[2], options);
+    const Eigen::VectorXd down =
+        SimulateOutputErrorWindow(prepared, a, minus[0], minus[1], minus[2], options);
+    if (i == 0) jacobian.resize(up.size(), 3);
+    jacobian.col(i) = (up - down) / (2.0 * step[i]);
+  }
+  const Eigen::Matrix3d covariance =
+      noise_sd_rad * noise_sd_rad * (jacobian.transpose() * jacobian).inverse();
+  return std::sqrt(covariance(2, 2));
 }
 
 }  // namespace balance::recovery

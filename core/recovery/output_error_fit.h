@@ -101,6 +101,17 @@ Eigen::VectorXd SimulateOutputErrorWindow(const PreparedRecovery& prepared,
                                           const OutputErrorFitOptions& options,
                                           OutputErrorFitSummary* summary = nullptr);
 
+/// Cramer-Rao lower bound on the SD of any unbiased tau estimate from this
+/// window at white tilt noise of SD noise_sd_rad:
+/// \f$ \sigma \sqrt{[(J^\top J)^{-1}]_{\tau\tau}} \f$, J the central-difference
+/// Jacobian of SimulateOutputErrorWindow at (p, d, tau) (steps 1e-3 s^-2,
+/// 1e-3 s^-1, 1e-5 s). Pass a fine options.max_step_s (1e-3 s): on the fit's
+/// 1/120 s step the step count changes at tau = k/120 s and corrupts J
+/// (docs/recovery.md, "Window start").
+double DelayCramerRaoSd(const PreparedRecovery& prepared, double a, double p, double d,
+                        double tau_s, double noise_sd_rad,
+                        const OutputErrorFitOptions& options);
+
 /// Refines (p, d, tau) from (start_p, start_d, start_tau_s) by minimising
 /// the output error J. Requires at least tau_max_s of history before t1
 /// (clamped to the data). Throws InvalidInput for invalid options/inputs,

@@ -18,11 +18,8 @@ namespace {
 
 using testing::kDegree;
 using testing::MakeSyntheticRecovery;
+using testing::SubjectA;
 using testing::SyntheticTrial;
-
-double SubjectA(double mass_kg, double height_m) {
-  return ComputeInvertedPendulum({mass_kg, height_m, std::nullopt}).a;
-}
 
 struct Prepared {
   RecoveryFit sweep;
@@ -220,24 +217,7 @@ double DelayCramerRaoSd(const NoisyCase& c, std::optional<double> window_start_s
       PrepareRecovery(r, DetectRecoveryWindow(r, fo.window), fo.differentiator);
   OutputErrorFitOptions o;
   o.max_step_s = 1e-3;
-  const double x[3] = {trial.p, trial.d, trial.tau};
-  const double step[3] = {1e-3, 1e-3, 1e-5};
-  Eigen::MatrixXd jacobian;
-  for (int i = 0; i < 3; ++i) {
-    double plus[3] = {x[0], x[1], x[2]}, minus[3] = {x[0], x[1], x[2]};
-    plus[i] += step[i];
-    minus[i] -= step[i];
-    const Eigen::VectorXd a =
-        SimulateOutputErrorWindow(s, trial.a, plus[0], plus[1], plus[2], o);
-    const Eigen::VectorXd b =
-        SimulateOutputErrorWindow(s, trial.a, minus[0], minus[1], minus[2], o);
-    if (i == 0) jacobian.resize(a.size(), 3);
-    jacobian.col(i) = (a - b) / (2.0 * step[i]);
-  }
-  const double variance = std::pow(0.02 * kDegree, 2);
-  const Eigen::Matrix3d covariance =
-      variance * (jacobian.transpose() * jacobian).inverse();
-  return std::sqrt(covariance(2, 2));
+  return DelayCramerRaoSd(s, trial.a, trial.p, trial.d, trial.tau, 0.02 * kDegree, o);
 }
 
 // From the maximum excursion the window is a decaying oscillation dominated

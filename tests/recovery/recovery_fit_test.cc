@@ -14,11 +14,8 @@ namespace {
 
 using testing::kDegree;
 using testing::MakeSyntheticRecovery;
+using testing::SubjectA;
 using testing::SyntheticTrial;
-
-double SubjectA(double mass_kg, double height_m) {
-  return ComputeInvertedPendulum({mass_kg, height_m, std::nullopt}).a;
-}
 
 struct Case {
   double tau, p, d, mass, height;

@@ -6,13 +6,20 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "core/recovery/dde_simulator.h"
+#include "core/recovery/pendulum_model.h"
 #include "core/recovery/recovery_window.h"
 
 namespace balance::recovery::testing {
 
 inline constexpr double kDegree = M_PI / 180.0;
+
+/// a of eq. (4) for a subject of this mass and height (default COM height).
+inline double SubjectA(double mass_kg, double height_m) {
+  return ComputeInvertedPendulum({mass_kg, height_m, std::nullopt}).a;
+}
 
 struct SyntheticTrial {
   double a = 0.75, p = 5.4, d = 3.6, tau = 0.15;
