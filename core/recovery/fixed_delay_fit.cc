@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/QR>
 
@@ -64,6 +65,17 @@ Regression BuildRegression(const PreparedRecovery& s, double a, double tau,
 
 }  // namespace
 
+Eigen::VectorXd HeldReferenceIndicator(const PreparedRecovery& prepared, double tau_s) {
+  const Eigen::Index count = prepared.fit_end - prepared.fit_begin + 1;
+  Eigen::VectorXd indicator(count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double since_start =
+        static_cast<double>(k) * prepared.sample_period_s + prepared.fit_start_offset_s;
+    indicator(k) = since_start < tau_s ? 1.0 : 0.0;
+  }
+  return indicator;
+}
+
 PreparedRecovery PrepareRecovery(const RecoveryRecording& recording,
                                  const RecoveryWindow& window,
                                  const SavitzkyGolayOptions& differentiator) {
@@ -89,6 +101,8 @@ PreparedRecovery PrepareRecovery(const RecoveryRecording& recording,
   out.theta_ddot = std::move(sg.second);
   out.fit_begin = window.fit_begin_index;
   out.fit_end = window.fit_end_index;
+  out.fit_start_offset_s = std::clamp(window.t1_s - window.model_start_s, 0.0,
+                                      0.999 * window.sample_period_s);
   out.differentiator_weights =
       SavitzkyGolayCentralWeights(differentiator, window.sample_period_s);
   const Eigen::Index w = out.differentiator_weights.cols();
@@ -121,13 +135,17 @@ double MaxDelayWithData(const PreparedRecovery& prepared) {
 
 double EvaluateResidualCost(const PreparedRecovery& prepared, double a,
                             double p, double d, double tau_s,
-                            double residual_constant) {
+                            double residual_constant, double held_reference_term) {
   constexpr const char* kFn = "EvaluateResidualCost";
-  Require(std::isfinite(p) && std::isfinite(d) && std::isfinite(residual_constant),
-          kFn, "p, d and residual_constant must be finite");
+  Require(std::isfinite(p) && std::isfinite(d) && std::isfinite(residual_constant) &&
+              std::isfinite(held_reference_term),
+          kFn, "p, d, residual_constant and held_reference_term must be finite");
   const Regression r = BuildRegression(prepared, a, tau_s, kFn);
-  const Eigen::VectorXd residual =
+  Eigen::VectorXd residual =
       (r.y + p * r.delayed + d * r.delayed_rate).array() + residual_constant;
+  if (held_reference_term != 0.0) {
+    residual += held_reference_term * HeldReferenceIndicator(prepared, tau_s);
+  }
   return r.weights.dot(residual.cwiseAbs2());
 }
 
@@ -188,32 +206,33 @@ NoiseMoments ComputeNoiseMoments(const PreparedRecovery& s, double a,
 
 FixedDelayFit FitGainsAtFixedDelay(const PreparedRecovery& prepared, double a,
                                    double tau_s, bool compensate_noise,
-                                   bool fit_offset) {
+                                   bool fit_offset, bool fit_held_reference) {
   constexpr const char* kFn = "FitGainsAtFixedDelay";
   const Regression r = BuildRegression(prepared, a, tau_s, kFn);
-  // Normal equations of min |W^{1/2}(y + X beta)|^2 with X = [x, v, 1]:
+  // Normal equations of min |W^{1/2}(y + X beta)|^2 with X = [x, v, 1, I]:
   // A beta = -b. The constant column c absorbs a residual posture offset
-  // delta (theta -> theta + delta adds (p - a) delta to the residual).
-  const int k = fit_offset ? 3 : 2;
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  const Eigen::VectorXd wx = r.weights.cwiseProduct(r.delayed);
-  const Eigen::VectorXd wv = r.weights.cwiseProduct(r.delayed_rate);
-  const double duration = r.weights.sum();
-  normal(0, 0) = wx.dot(r.delayed);
-  normal(0, 1) = normal(1, 0) = wx.dot(r.delayed_rate);
-  normal(1, 1) = wv.dot(r.delayed_rate);
-  rhs(0) = wx.dot(r.y);
-  rhs(1) = wv.dot(r.y);
-  if (fit_offset) {
-    normal(0, 2) = normal(2, 0) = wx.sum();
-    normal(1, 2) = normal(2, 1) = wv.sum();
-    normal(2, 2) = duration;
-    rhs(2) = r.weights.dot(r.y);
+  // delta (theta -> theta + delta adds (p - a) delta to the residual); I is
+  // the held-reference indicator of the force-release model (its
+  // coefficient e = -p x_r).
+  std::vector<Eigen::VectorXd> columns = {r.delayed, r.delayed_rate};
+  if (fit_offset) columns.push_back(Eigen::VectorXd::Ones(r.y.size()));
+  // At tau shorter than the first sample the held input never acts on a
+  // sample: the column is zero and e is not determined (left 0).
+  const bool held = fit_held_reference && HeldReferenceIndicator(prepared, tau_s).any();
+  if (held) columns.push_back(HeldReferenceIndicator(prepared, tau_s));
+  const int k = static_cast<int>(columns.size());
+  Eigen::MatrixXd normal(k, k);
+  Eigen::VectorXd rhs(k);
+  for (int i = 0; i < k; ++i) {
+    const Eigen::VectorXd wi = r.weights.cwiseProduct(columns[i]);
+    rhs(i) = wi.dot(r.y);
+    for (int j = 0; j < k; ++j) normal(i, j) = wi.dot(columns[j]);
   }
+  const double duration = r.weights.sum();
   NoiseMoments noise;
   if (compensate_noise) {
-    // The constant column carries no noise: only the (x, v) block changes.
+    // The constant and indicator columns carry no noise: only the (x, v)
+    // block changes.
     noise = ComputeNoiseMoments(prepared, a, tau_s);
     normal(0, 0) -= duration * noise.xx;
     normal(0, 1) -= duration * noise.xv;
@@ -222,23 +241,23 @@ FixedDelayFit FitGainsAtFixedDelay(const PreparedRecovery& prepared, double a,
     rhs(0) -= duration * noise.xy;
     rhs(1) -= duration * noise.vy;
   }
-  const Eigen::MatrixXd block = normal.topLeftCorner(k, k);
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(block);
-  const double scale = block.cwiseAbs().maxCoeff();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
+  const double scale = normal.cwiseAbs().maxCoeff();
   if (!std::isfinite(scale) || scale == 0.0 || lu.rank() < k ||
       std::abs(lu.determinant()) <= 1e-14 * std::pow(scale, k)) {
     throw NumericalFailure(
         "FitGainsAtFixedDelay: normal equations are singular (theta and "
         "theta' are collinear or zero in the fit window)");
   }
-  const Eigen::VectorXd beta = -lu.solve(rhs.head(k));
+  const Eigen::VectorXd beta = -lu.solve(rhs);
   FixedDelayFit fit;
   fit.tau_s = tau_s;
   fit.p = beta(0);
   fit.d = beta(1);
   fit.residual_constant = fit_offset ? beta(2) : 0.0;
-  const Eigen::VectorXd residual = (r.y + fit.p * r.delayed + fit.d * r.delayed_rate)
-                                       .array() + fit.residual_constant;
+  fit.held_reference_term = held ? beta(k - 1) : 0.0;
+  Eigen::VectorXd residual = r.y + fit.p * r.delayed + fit.d * r.delayed_rate;
+  for (int i = 2; i < k; ++i) residual += beta(i) * columns[i];
   fit.residual = r.weights.dot(residual.cwiseAbs2());
   // E[R_noise] = T (E[yy] + 2 p E[xy] + 2 d E[vy] + p^2 E[xx] + 2 p d E[xv]
   // + d^2 E[vv]); zero without compensation.

@@ -26,6 +26,10 @@ struct PreparedRecovery {
   Eigen::VectorXd theta_ddot;  ///< theta'' [rad/s^2]
   Eigen::Index fit_begin = 0;  ///< first sample of [t1, t1 + tp]
   Eigen::Index fit_end = 0;    ///< last sample (inclusive)
+  /// t(fit_begin) - model start, in [0, sample_period_s): > 0 when a given
+  /// t1 (a release instant) falls between samples. The output-error model
+  /// and the release indicator of eq. (11) start at t(fit_begin) - this.
+  double fit_start_offset_s = 0.0;
   /// Centred differentiator weights (rows: value, first, second derivative;
   /// columns: sample offsets -M..M) and the white-noise variance of theta
   /// [rad^2] estimated from the raw-minus-smoothed residual. Used only by
@@ -49,10 +53,18 @@ double MaxDelayWithData(const PreparedRecovery& prepared);
 /// eq. (11) by the trapezoid rule on the samples of the fit window; delayed
 /// values by cubic Hermite interpolation (delayed_signal.h).
 /// `residual_constant` is the constant c of the offset-compensated fit
-/// (0 for eq. 11 exactly).
+/// (0 for eq. 11 exactly); `held_reference_term` the coefficient e of the
+/// force-release indicator (HeldReferenceIndicator).
 double EvaluateResidualCost(const PreparedRecovery& prepared, double a,
                             double p, double d, double tau_s,
-                            double residual_constant = 0.0);
+                            double residual_constant = 0.0,
+                            double held_reference_term = 0.0);
+
+/// 1 on the window samples with t - t0 < tau (t0 = the model start, see
+/// fit_start_offset_s), else 0: where the force-release model of
+/// output_error_fit.h adds the held-reference input p x_r, so eq. (11) for
+/// that protocol gains the term e I(t) with e = -p x_r.
+Eigen::VectorXd HeldReferenceIndicator(const PreparedRecovery& prepared, double tau_s);
 
 /// Integral of (theta'' - a theta)^2 over the window: the cost of p = d = 0,
 /// the reference of R^2.
@@ -67,8 +79,12 @@ struct FixedDelayFit {
   /// no intercept: p = d = 0 is the natural null model.
   double r_squared = 0.0;
   /// Constant c added to the residual when the posture offset is fitted:
-  /// a calibration error delta of theta gives c = (p - a) delta.
+  /// a calibrated theta that lies delta above the model's gives
+  /// c = (a - p) delta (theta = x + delta in eq. 3).
   double residual_constant = 0.0;
+  /// Coefficient e = -p x_r of the force-release indicator (0 unless
+  /// fitted).
+  double held_reference_term = 0.0;
   /// R minus its expected white-noise part (equals `residual` without
   /// compensation): the criterion the delay sweep minimizes. May be < 0.
   double compensated_residual = 0.0;
@@ -94,9 +110,13 @@ struct FixedDelayFit {
 /// (p, d): the calibration of normal posture over [t2, t3] leaves an offset
 /// error delta of order noise / sqrt(samples), and eq. (11) is so flat along
 /// its (p, d, tau) valley that delta = 1e-5 rad (0.001 deg) moves the fitted
-/// tau by 25 ms (measured); c = (p - a) delta removes that sensitivity.
+/// tau by 25 ms (measured); c = (a - p) delta removes that sensitivity.
+///
+/// With `fit_held_reference` the force-release term e I(t) is fitted too
+/// (HeldReferenceIndicator; the release at the window start).
 FixedDelayFit FitGainsAtFixedDelay(const PreparedRecovery& prepared, double a,
                                    double tau_s, bool compensate_noise = false,
-                                   bool fit_offset = false);
+                                   bool fit_offset = false,
+                                   bool fit_held_reference = false);
 
 }  // namespace balance::recovery

@@ -15,10 +15,18 @@ namespace balance::recovery {
 
 namespace {
 
-// Four solutions of eq. (3) integrated together (columns): 0 the measured
+// Five solutions of eq. (3) integrated together (columns): 0 the measured
 // history with zero initial state, 1 x(t1) = 1, 2 x'(t1) = 1, 3 the history
-// x = -1 (the offset delta enters the initial function as -delta).
-using State = Eigen::Array4d;
+// x = -1 (the offset delta enters the initial function as -delta), 4 zero
+// history and state with the held-reference input p on [t1, t1 + tau) of
+// the force-release model (output_error_fit.h).
+using State = Eigen::Array<double, 5, 1>;
+
+State Column(double c0, double c1, double c2, double c3, double c4) {
+  State x;
+  x << c0, c1, c2, c3, c4;
+  return x;
+}
 
 State Hermite(const HermiteBasis& b, const State& y0, const State& m0,
               const State& y1, const State& m1, double step) {
@@ -26,7 +34,7 @@ State Hermite(const HermiteBasis& b, const State& y0, const State& m0,
 }
 
 struct WindowSolution {
-  Eigen::MatrixXd columns;  // N x 4, the four solutions at the window samples
+  Eigen::MatrixXd columns;  // N x 5, the five solutions at the window samples
   bool finite = true;
 };
 
@@ -35,12 +43,15 @@ struct WindowSolution {
 // [t_{n-m}, t_{n-m+1}], m = tau / step: the measured history for n < m,
 // otherwise the stored nodes (x, x') and (x', x'') by cubic Hermite. x''
 // may jump at the breaking points t1 + k tau, which are nodes, so left and
-// right limits are kept.
+// right limits are kept. The model starts at t(fit_begin) - offset (a given
+// t1 between samples); the held-reference input of column 4 acts on the
+// steps n < tau / step, so its end t1 + tau is a node too.
 WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
                                double d, double tau, double max_step) {
   const double h = s.sample_period_s;
   const Eigen::Index count = s.fit_end - s.fit_begin + 1;
-  const double duration = static_cast<double>(count - 1) * h;
+  const double offset = s.fit_start_offset_s;
+  const double duration = static_cast<double>(count - 1) * h + offset;
   const long per_delay = std::max<long>(1, static_cast<long>(std::ceil(tau / max_step - 1e-9)));
   const double step = tau / static_cast<double>(per_delay);
   const long steps = static_cast<long>(std::ceil(duration / step - 1e-9));
@@ -48,7 +59,7 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
   // Measured history theta_h(s), theta_h'(s) at s = t1 + (j + f) step, j < 0.
   auto history = [&](long j, double f, State* x, State* v) {
     const double q = static_cast<double>(s.fit_begin) +
-                     (static_cast<double>(j) + f) * step / h;
+                     ((static_cast<double>(j) + f) * step - offset) / h;
     Eigen::Index i = static_cast<Eigen::Index>(std::floor(q));
     i = std::clamp<Eigen::Index>(i, 0, s.theta.size() - 2);
     const HermiteBasis b = EvaluateHermiteBasis(q - static_cast<double>(i));
@@ -56,14 +67,15 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
                          b.h01 * s.theta(i + 1) + b.h11 * h * s.theta_dot(i + 1);
     const double slope = (b.dh00 * s.theta(i) + b.dh01 * s.theta(i + 1)) / h +
                          b.dh10 * s.theta_dot(i) + b.dh11 * s.theta_dot(i + 1);
-    *x = State(value, 0.0, 0.0, -1.0);
-    *v = State(slope, 0.0, 0.0, 0.0);
+    *x = Column(value, 0.0, 0.0, -1.0, 0.0);
+    *v = Column(slope, 0.0, 0.0, 0.0, 0.0);
   };
 
   std::vector<State> xs(steps + 1), vs(steps + 1), acc_left(steps + 1),
       acc_right(steps + 1);
-  xs[0] = State(0.0, 1.0, 0.0, 0.0);
-  vs[0] = State(0.0, 0.0, 1.0, 0.0);
+  xs[0] = Column(0.0, 1.0, 0.0, 0.0, 0.0);
+  vs[0] = Column(0.0, 0.0, 1.0, 0.0, 0.0);
+  const State held_input = Column(0.0, 0.0, 0.0, 0.0, p);
   const HermiteBasis mid = EvaluateHermiteBasis(0.5);
   for (long n = 0; n < steps; ++n) {
     const long j = n - per_delay;
@@ -80,8 +92,11 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
       xd[2] = xs[j + 1];
       vd[2] = vs[j + 1];
     }
+    const bool holding = j < 0;  // t < t1 + tau
     auto rhs = [&](const State& x, int stage) {
-      return a * x - p * xd[stage] - d * vd[stage];  // eq. (3)
+      State acc = a * x - p * xd[stage] - d * vd[stage];  // eq. (3)
+      if (holding) acc += held_input;
+      return acc;
     };
     const State& x = xs[n];
     const State& v = vs[n];
@@ -96,9 +111,9 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
   }
 
   WindowSolution out;
-  out.columns.resize(count, 4);
+  out.columns.resize(count, 5);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const double position = static_cast<double>(k) * h / step;
+    const double position = (static_cast<double>(k) * h + offset) / step;
     long n = std::clamp<long>(static_cast<long>(std::floor(position)), 0, steps - 1);
     const HermiteBasis b = EvaluateHermiteBasis(position - static_cast<double>(n));
     out.columns.row(k) =
@@ -110,17 +125,19 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
 
 struct Projection {
   Eigen::VectorXd simulated;  // theta_sim at the window samples
-  double x0 = 0.0, v0 = 0.0, delta = 0.0;
+  double x0 = 0.0, v0 = 0.0, delta = 0.0, held = 0.0;
   bool finite = true;
 };
 
-// theta_sim = X0 + x0 X1 + v0 X2 + delta (X3 + 1); (x0, v0, delta) by least
-// squares against the measured theta (variable projection).
+// theta_sim = X0 + x0 X1 + v0 X2 + delta (X3 + 1) [+ x_r X4]; (x0, v0,
+// delta[, x_r]) by least squares against the measured theta (variable
+// projection).
 Projection Project(const PreparedRecovery& s, double a, double p, double d,
-                   double tau, bool fit_offset, bool fit_initial_state,
-                   double max_step) {
+                   double tau, const OutputErrorFitOptions& options) {
+  const bool fit_offset = options.fit_posture_offset;
+  const bool fit_initial_state = options.fit_initial_state;
   Projection out;
-  const WindowSolution w = IntegrateWindow(s, a, p, d, tau, max_step);
+  const WindowSolution w = IntegrateWindow(s, a, p, d, tau, options.max_step_s);
   if (!w.finite) {
     out.finite = false;
     return out;
@@ -128,9 +145,15 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
   const Eigen::Index count = w.columns.rows();
   const auto measured = s.theta_raw.segment(s.fit_begin, count);
   Eigen::VectorXd fixed = w.columns.col(0);
+  // Force release with the reference tied to the released posture
+  // (x_r = x(t1)): x0 multiplies X1 + X4.
+  const bool release = options.model_force_release;
+  const bool tied = release && !options.fit_held_reference;
+  const Eigen::VectorXd initial =
+      tied ? Eigen::VectorXd(w.columns.col(1) + w.columns.col(4)) : Eigen::VectorXd(w.columns.col(1));
   std::vector<Eigen::VectorXd> columns;
   if (fit_initial_state) {
-    columns.push_back(w.columns.col(1));
+    columns.push_back(initial);
     columns.push_back(w.columns.col(2));
     if (fit_offset) columns.push_back(w.columns.col(3).array() + 1.0);
   } else {
@@ -138,11 +161,12 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
     // x'(t1) = theta_h'(t1).
     out.x0 = s.theta(s.fit_begin);
     out.v0 = s.theta_dot(s.fit_begin);
-    fixed += out.x0 * w.columns.col(1) + out.v0 * w.columns.col(2);
+    fixed += out.x0 * initial + out.v0 * w.columns.col(2);
     if (fit_offset) {
-      columns.push_back(w.columns.col(3).array() + 1.0 - w.columns.col(1).array());
+      columns.push_back(w.columns.col(3).array() + 1.0 - initial.array());
     }
   }
+  if (release && !tied) columns.push_back(w.columns.col(4));
   out.simulated = fixed;
   if (!columns.empty()) {
     Eigen::MatrixXd basis(count, static_cast<Eigen::Index>(columns.size()));
@@ -154,30 +178,29 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
       out.x0 = c(0);
       out.v0 = c(1);
       out.delta = fit_offset ? c(2) : 0.0;
-    } else {
+    } else if (fit_offset) {
       out.delta = c(0);
       out.x0 -= out.delta;
     }
+    if (release && !tied) out.held = c(c.size() - 1);
   }
+  if (tied) out.held = out.x0;
   out.finite = out.finite && AllFinite(out.simulated);
   return out;
 }
 
 class OutputErrorResidual {
  public:
-  OutputErrorResidual(const PreparedRecovery* s, double a, bool fit_offset,
-                      bool fit_initial_state, double max_step, double tau_lo,
+  OutputErrorResidual(const PreparedRecovery* s, double a,
+                      const OutputErrorFitOptions& options, double tau_lo,
                       double tau_hi)
-      : s_(s), a_(a), fit_offset_(fit_offset),
-        fit_initial_state_(fit_initial_state), max_step_(max_step),
-        tau_lo_(tau_lo), tau_hi_(tau_hi) {}
+      : s_(s), a_(a), options_(options), tau_lo_(tau_lo), tau_hi_(tau_hi) {}
 
   bool operator()(const double* x, double* residuals) const {
     const double tau = x[2];
     // Central differences may step just past the bounds; allow a margin.
     if (!(tau > 0.5 * tau_lo_) || !(tau <= tau_hi_ * (1.0 + 1e-3))) return false;
-    const Projection pr = Project(*s_, a_, x[0], x[1], tau, fit_offset_,
-                                 fit_initial_state_, max_step_);
+    const Projection pr = Project(*s_, a_, x[0], x[1], tau, options_);
     if (!pr.finite) return false;
     const Eigen::Index count = pr.simulated.size();
     Eigen::Map<Eigen::VectorXd>(residuals, count) =
@@ -188,9 +211,7 @@ class OutputErrorResidual {
  private:
   const PreparedRecovery* s_;
   double a_;
-  bool fit_offset_;
-  bool fit_initial_state_;
-  double max_step_;
+  OutputErrorFitOptions options_;
   double tau_lo_, tau_hi_;
 };
 
@@ -245,9 +266,7 @@ Eigen::VectorXd SimulateOutputErrorWindow(const PreparedRecovery& prepared,
   Require(std::isfinite(tau_s) && tau_s > 0.0 &&
               tau_s <= MaxDelayWithData(prepared) - prepared.sample_period_s,
           kFn, "tau_s must be > 0 and leave one sample of history before t1 - tau");
-  const Projection pr =
-      Project(prepared, a, p, d, tau_s, options.fit_posture_offset,
-              options.fit_initial_state, options.max_step_s);
+  const Projection pr = Project(prepared, a, p, d, tau_s, options);
   if (!pr.finite) {
     throw NumericalFailure("SimulateOutputErrorWindow: simulation is not finite");
   }
@@ -258,6 +277,7 @@ Eigen::VectorXd SimulateOutputErrorWindow(const PreparedRecovery& prepared,
     summary->initial_theta_rad = pr.x0 + pr.delta;
     summary->initial_rate_rad_s = pr.v0;
     summary->posture_offset_rad = pr.delta;
+    summary->held_reference_rad = options.model_force_release ? pr.held + pr.delta : 0.0;
     const Eigen::Index count = pr.simulated.size();
     const auto measured = prepared.theta_raw.segment(prepared.fit_begin, count);
     const double ss = (pr.simulated - measured).squaredNorm();
@@ -294,8 +314,7 @@ OutputErrorFitSummary FitOutputError(const PreparedRecovery& prepared, double a,
   diff_options.relative_step_size = options.relative_difference_step;
   auto* cost = new ceres::NumericDiffCostFunction<OutputErrorResidual, ceres::CENTRAL,
                                                   ceres::DYNAMIC, 3>(
-      new OutputErrorResidual(&prepared, a, options.fit_posture_offset,
-                              options.fit_initial_state, options.max_step_s, options.tau_min_s, tau_hi),
+      new OutputErrorResidual(&prepared, a, options, options.tau_min_s, tau_hi),
       ceres::TAKE_OWNERSHIP, static_cast<int>(count), diff_options);
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, x);

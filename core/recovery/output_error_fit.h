@@ -16,7 +16,7 @@
 // the unknown initial state, no differentiated noise enters) and the initial
 // function x(s) = theta_h(s) - delta for s < t1, theta_h the measured,
 // smoothed history (Savitzky-Golay value and slope, cubic Hermite, C^1 in s).
-// delta is a residual posture offset (optional; c = (p - a) delta of
+// delta is a residual posture offset (optional; c = (a - p) delta of
 // FitGainsAtFixedDelay in output form).
 //
 // x is linear in (x0, v0, delta) for fixed (p, d, tau): four solutions of
@@ -30,6 +30,18 @@
 // max_step_s (jumps of ~1e-7 rad in theta_sim, far below tilt noise; a
 // Cramer-Rao Jacobian by differences must not straddle them: use a finer
 // step there, docs/recovery.md).
+//
+// Force-release model (model_force_release; seed 002's protocol, Methods
+// "Procedure"): the subject leans against a held force, which is released
+// at t1 = t0. The controller keeps acting on the pre-release reference
+// posture x_r until the release is sensed, so for t >= t0
+//   x''(t) = a x(t) - p (x(t - tau) - x_r 1[t < t0 + tau]) - d x'(t - tau),
+// i.e. eq. (3) plus the held-reference input p x_r on [t0, t0 + tau). With
+// a still pre-release lean (x = x_r) the body only falls passively
+// (x'' = a x) until t0 + tau, where theta'' jumps: the inflection point
+// at t0 + tau that seed 002 (Results) names as the reaction time. x_r is
+// one more linear parameter of the projection; t0 may fall between samples
+// (PreparedRecovery::fit_start_offset_s).
 #pragma once
 
 #include <string>
@@ -60,6 +72,18 @@ struct OutputErrorFitOptions {
   /// 7.9 vs 9.8 ms, docs/recovery.md); theta_h'(t1) from the differentiator
   /// carries noise that the free state avoids.
   bool fit_initial_state = true;
+  /// Fit from a force release at t1 (the model above) instead of a free
+  /// response. Default false. Set by FitRecovery from
+  /// RecoveryFitOptions::start_model.
+  bool model_force_release = false;
+  /// With model_force_release: fit x_r as a free linear parameter. Default
+  /// false: x_r = x(t1), the posture at the release. Seed 002 (Methods):
+  /// "the subject's preferred standing position was slightly tilted in
+  /// order to resist the applied force", i.e. the controller regulated the
+  /// lean it held. Measured at 0.02 deg noise, tau = 0.10 s: Cramer-Rao SD
+  /// of tau 6.7 ms with x_r free vs ~1 ms tied (docs/recovery.md); a free
+  /// x_r also absorbs a controller that had not settled.
+  bool fit_held_reference = false;
   /// Levenberg-Marquardt iterations. Default 50.
   int max_iterations = 50;
   /// Relative step of the central differences. Default 1e-5 (tau step
@@ -77,6 +101,9 @@ struct OutputErrorFitSummary {
   double initial_theta_rad = 0.0;   ///< theta_sim(t1) = x0 + delta
   double initial_rate_rad_s = 0.0;  ///< theta_sim'(t1) = v0
   double posture_offset_rad = 0.0;  ///< delta (0 unless fitted)
+  /// theta_r = x_r + delta: the reference posture held until the release is
+  /// sensed (0 unless model_force_release) [rad].
+  double held_reference_rad = 0.0;
   /// sqrt(mean (theta_sim - theta)^2) over the window [rad]; ~ the noise SD
   /// when the model is right.
   double rms_rad = 0.0;

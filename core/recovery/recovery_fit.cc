@@ -22,7 +22,8 @@ std::vector<double> Grid(double lo, double hi, double step) {
 FixedDelayFit FitAt(const PreparedRecovery& prepared, double a, double tau,
                     const RecoveryFitOptions& options) {
   return FitGainsAtFixedDelay(prepared, a, tau, options.compensate_noise,
-                              options.fit_posture_offset);
+                              options.fit_posture_offset,
+                              options.start_model == FitStartModel::kForceRelease);
 }
 
 TauSweepPoint ToPoint(const FixedDelayFit& f) {
@@ -39,6 +40,16 @@ const char* ToString(RecoveryRefinement refinement) {
       return "equation_error_ceres";
     case RecoveryRefinement::kOutputError:
       return "output_error";
+  }
+  return "unknown";
+}
+
+const char* ToString(FitStartModel model) {
+  switch (model) {
+    case FitStartModel::kFreeResponse:
+      return "free_response";
+    case FitStartModel::kForceRelease:
+      return "force_release";
   }
   return "unknown";
 }
@@ -81,6 +92,18 @@ bool RecoveryFitOptions::IsValid(std::string* error) const {
     return fail("refinement_method must be kNone, kEquationErrorCeres or kOutputError");
   }
   if (!output_error.IsValid(&inner)) return fail("output_error." + inner);
+  if (start_model != FitStartModel::kFreeResponse &&
+      start_model != FitStartModel::kForceRelease) {
+    return fail("start_model must be kFreeResponse or kForceRelease");
+  }
+  if (start_model == FitStartModel::kForceRelease) {
+    if (!window.max_excursion_time_s) {
+      return fail("start_model kForceRelease needs window.max_excursion_time_s = the release instant t0");
+    }
+    if (EffectiveRefinement() == RecoveryRefinement::kEquationErrorCeres) {
+      return fail("start_model kForceRelease supports refinement kOutputError or kNone");
+    }
+  }
   if (output_error.tau_min_s >= tau_max_s) {
     return fail("output_error.tau_min_s must be < tau_max_s");
   }
@@ -148,21 +171,29 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
   fit.sweep_d = best.d;
   fit.sweep_tau_s = best.tau_s;
   fit.refinement_method = options.EffectiveRefinement();
+  fit.start_model = options.start_model;
+  const bool release = options.start_model == FitStartModel::kForceRelease;
+  double held_term = best.held_reference_term;  // e = -p x_r of eq. (11)
 
   if (fit.refinement_method == RecoveryRefinement::kOutputError) {
     OutputErrorFitOptions o = options.output_error;
     o.tau_min_s = std::max(o.tau_min_s, options.tau_min_s);
     o.tau_max_s = options.tau_max_s;
     o.fit_posture_offset = options.fit_posture_offset;
+    o.model_force_release = release;
     fit.output_error = FitOutputError(prepared, a, best.p, best.d, best.tau_s, o);
     fit.p = fit.output_error.p;
     fit.d = fit.output_error.d;
     fit.tau_s = fit.output_error.tau_s;
-    // The output-error offset delta is the residual constant c = (p - a)
-    // delta of eq. (11) with an offset; eq. (11) is reported at this point.
-    fit.residual_constant = (fit.p - a) * fit.output_error.posture_offset_rad;
+    // The output-error offset delta is the residual constant of eq. (11)
+    // with an offset, which is reported at this point: theta = x + delta in
+    // eq. (3) gives c = (a - p) delta and the held term e = -p (theta_r -
+    // delta).
+    const double delta = fit.output_error.posture_offset_rad;
+    fit.residual_constant = (a - fit.p) * delta;
+    held_term = release ? -fit.p * (fit.output_error.held_reference_rad - delta) : 0.0;
     fit.residual = EvaluateResidualCost(prepared, a, fit.p, fit.d, fit.tau_s,
-                                        fit.residual_constant);
+                                        fit.residual_constant, held_term);
     const double total = EvaluateTotalCost(prepared, a);
     fit.r_squared = total > 0.0 ? 1.0 - fit.residual / total : 0.0;
   }
@@ -192,7 +223,11 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
   }
 
   if (std::abs(fit.p - a) > 1e-12) {
-    fit.residual_posture_offset_rad = fit.residual_constant / (fit.p - a);
+    // c = (a - p) delta (a calibrated theta that is delta above the model).
+    fit.residual_posture_offset_rad = fit.residual_constant / (a - fit.p);
+    if (release) {
+      fit.held_reference_rad = fit.residual_posture_offset_rad - held_term / fit.p;
+    }
   }
   fit.gamma1 = DecayRate(a, fit.tau_s, fit.p, fit.d);
   fit.outside_stable_region = !(fit.gamma1 < 0.0);

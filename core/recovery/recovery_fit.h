@@ -32,8 +32,24 @@ enum class RecoveryRefinement {
 };
 const char* ToString(RecoveryRefinement refinement);
 
+/// What the fit window starts with.
+enum class FitStartModel {
+  /// eq. (3) holds from t1 on, with the measured history before t1: t1 at
+  /// the maximum excursion (seed 002) or at the end of a push.
+  kFreeResponse,
+  /// t1 is the instant t0 a held force was released (seed 002's protocol):
+  /// the controller acts on the pre-release reference posture until
+  /// t0 + tau (output_error_fit.h, "Force-release model"), so the reaction
+  /// at t0 + tau is inside the window and tau is sharply determined.
+  /// Requires window.max_excursion_time_s = t0 (from the release trigger).
+  kForceRelease,
+};
+const char* ToString(FitStartModel model);
+
 struct RecoveryFitOptions {
   RecoveryWindowOptions window;            ///< t1, t_p, t2, t3, calibration
+  /// Default kFreeResponse (seed 002's fit from the maximum excursion).
+  FitStartModel start_model = FitStartModel::kFreeResponse;
   SavitzkyGolayOptions differentiator;     ///< theta', theta''
   /// Delay sweep [s]. Defaults: [0, 0.4] with coarse step 0.025 s and fine
   /// step 0.005 s (seed 002).
@@ -92,6 +108,11 @@ struct RecoveryFit {
   /// implied posture offset c / (p - a) [rad] left after calibration.
   double residual_constant = 0.0;
   double residual_posture_offset_rad = 0.0;
+  /// kForceRelease only: the fitted reference posture theta_r held until
+  /// the release is sensed [rad] (calibrated, i.e. relative to the normal
+  /// posture; 0 otherwise).
+  double held_reference_rad = 0.0;
+  FitStartModel start_model = FitStartModel::kFreeResponse;
   /// White-noise SD of theta estimated from the data [rad].
   double noise_sd_rad = 0.0;
   /// gamma_1 = Re(lambda_1) of eq. (7) at the fitted point [1/s].

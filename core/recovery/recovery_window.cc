@@ -130,11 +130,16 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
     Require(t1 >= t_first - half && t1 <= t_last + half, kFn,
             "options.max_excursion_time_s lies outside recording.time_s");
     i1 = FirstAtOrAfter(t, t1, dt);
+    // Strictly at or after the given instant (a release trigger between
+    // samples must not put a pre-release sample into the window).
+    while (i1 < n - 1 && t(i1) < t1 - 1e-6 * dt) ++i1;
   } else {
     (theta.array() - tail_mean).abs().maxCoeff(&i1);
     window.t1_detected = true;
   }
   window.t1_s = t(i1);
+  window.model_start_s =
+      options.max_excursion_time_s ? std::min(*options.max_excursion_time_s, t(i1)) : t(i1);
   window.fit_begin_index = i1;
 
   // Fit window [t1, t1 + t_p] must lie inside the recording.

@@ -59,6 +59,10 @@ struct RecoveryWindowOptions {
 struct RecoveryWindow {
   double sample_period_s = 0.0;
   double t1_s = 0.0;  ///< start of the fit window (maximum excursion unless given)
+  /// The instant the fitted model starts from: the given t1 exactly (it may
+  /// fall between samples, e.g. a release trigger), else t1_s. t1_s is the
+  /// first sample at or after it (within half a sample of rounding).
+  double model_start_s = 0.0;
   double t2_s = 0.0;  ///< start of the calibration window
   double t3_s = 0.0;  ///< end of the calibration window
   double fit_end_s = 0.0;  ///< t1 + t_p

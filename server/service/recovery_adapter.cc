@@ -83,6 +83,14 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
       v.Add(Path(field, "direction"), "unknown enum value");
     }
     CheckNonNegative(t.t1_s(), Path(field, "t1_s"), &v);
+    CheckNonNegative(t.release_time_s(), Path(field, "release_time_s"), &v);
+    if (t.t1_s() > 0 && t.release_time_s() > 0) {
+      v.Add(Path(field, "release_time_s"), "give either t1_s or release_time_s, not both");
+    }
+    if (t.release_time_s() > 0 && r->joint_refinement()) {
+      v.Add(Path(field, "release_time_s"),
+            "the force-release model is fitted by output error: joint_refinement must be false");
+    }
   }
   if (total > limits.max_total_values) v.Add("trials", "too many samples in total");
   CheckPositive(r->sample_period_s(), "sample_period_s", &v);
@@ -140,6 +148,10 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
     rec.time_s = Eigen::VectorXd::LinSpaced(samples, 0.0, r.sample_period_s() * (samples - 1));
     rc::RecoveryFitOptions o = options;
     if (t.t1_s() > 0) o.window.max_excursion_time_s = t.t1_s();
+    if (t.release_time_s() > 0) {
+      o.window.max_excursion_time_s = t.release_time_s();
+      o.start_model = rc::FitStartModel::kForceRelease;
+    }
     rc::RecoveryFit fit;
     const std::string field = Path(Index("trials", i), t.has_markers() ? "markers" : "tilt_rad");
     try {
@@ -156,6 +168,7 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
     f->set_residual(fit.residual);
     f->set_r_squared(fit.r_squared);
     f->set_outside_stable_region(fit.outside_stable_region);
+    f->set_held_reference_rad(fit.held_reference_rad);
     if (fit.outside_stable_region) {
       out->mutable_metadata()->add_warnings(field + ": fitted (p, d) is outside the stable region");
     }

@@ -138,6 +138,53 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdFromMarkersEqualsFitFromTilt) {
   ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", bad, "trials[0].markers");
 }
 
+// Seed 002's protocol over both transports: a still 3.87 deg lean held
+// against a force released at t0 = 1.0037 s (between two 120 Hz frames),
+// the controller regulating the lean until t0 + tau (eq. 3 plus the input
+// p theta_s on [t0, t0 + tau), simulated independently by core/recovery's
+// DDE integrator at 1 ms). With release_time_s the noise-free fit recovers
+// tau = 0.10 s, where the maximum-excursion fit cannot (Cramer-Rao SD
+// >= 400 ms at 0.02 deg): 0.2 ms / 0.2 % bounds the integrator and SG
+// history errors (measured 0.03-0.09 ms, core test
+// ForceReleaseFitTest.NoiseFreeRecoversParametersAndLean).
+TEST_F(RecoveryStrategyE2e, FitDelayedPdFromForceRelease) {
+  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
+  const double a = 0.75, p = 5.4, d = 3.6, tau = 0.10, lean = -3.87 * kDegree;
+  const double phase = 0.0037;  // release between samples
+  recovery::DdeSimulationOptions o;
+  o.output_start_s = -1.0 - phase;  // sample k at t = -1.0037 + k / 120, release at 0
+  o.duration_s = 14.0;
+  const auto sim = recovery::SimulateDelayedPd(
+      {a, p, d, tau}, recovery::LinearHistory(lean, 0.0),
+      [=](double t) { return t < tau * (1.0 - 1e-12) ? p * lean : 0.0; }, o);
+  balance::v1::FitDelayedPdRequest r;
+  r.set_sample_period_s(1.0 / 120.0);
+  r.set_a_per_s2(a);
+  auto* trial = r.add_trials();
+  for (Eigen::Index i = 0; i < sim.clean_theta_rad.size(); ++i) trial->add_tilt_rad(sim.clean_theta_rad(i));
+  trial->set_release_time_s(1.0 + phase);  // trial clock starts at the first sample
+  trial->set_direction(balance::v1::PUSH_DIRECTION_AP);
+  const auto out = Both(&Stub::FitDelayedPd, "/v1:fitDelayedPd", r);
+  ASSERT_EQ(out.fits_size(), 1);
+  EXPECT_NEAR(out.fits(0).tau_s(), tau, 2e-4);
+  EXPECT_NEAR(out.fits(0).p_per_s2(), p, 2e-3 * p);
+  EXPECT_NEAR(out.fits(0).d_per_s(), d, 2e-3 * d);
+  EXPECT_NEAR(out.fits(0).held_reference_rad(), lean, 2e-3 * std::abs(lean));
+
+  auto both = r;  // one start per trial
+  both.mutable_trials(0)->set_t1_s(2.0);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", both, "trials[0].release_time_s");
+  auto joint = r;
+  joint.set_joint_refinement(true);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", joint, "trials[0].release_time_s");
+  auto negative = r;
+  negative.mutable_trials(0)->set_release_time_s(-1.0);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", negative, "trials[0].release_time_s");
+  auto too_early = r;  // 0.2 s of history: less than the 0.4 s delay range
+  too_early.mutable_trials(0)->set_release_time_s(0.2);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", too_early, "trials[0].tilt_rad");
+}
+
 TEST_F(RecoveryStrategyE2e, FitDelayedPdErrorsNameTheField) {
   if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   balance::v1::FitDelayedPdRequest good;

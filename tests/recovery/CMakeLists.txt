@@ -10,6 +10,7 @@ bid_add_gtest(recovery_tests
     dde_simulator_test.cc
     recovery_fit_test.cc
     output_error_fit_test.cc
+    force_release_fit_test.cc
     descriptive_stats_test.cc
     t_tests_test.cc
     subject_summary_test.cc

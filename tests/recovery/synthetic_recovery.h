@@ -1,7 +1,13 @@
-// Synthetic push recoveries for the recovery tests: quiet standing
-// (theta = 0) until a smooth 0.3 s push at t = 0, then the delayed-PD
-// response of eq. (3), scaled to a maximum excursion of 3.87 deg (the mean
-// excursion of seed 002, Results), sampled at 120 Hz from t = -1 s.
+// Synthetic recoveries for the recovery tests, sampled at 120 Hz from
+// t = -1 s and scaled to a maximum excursion of 3.87 deg (the mean
+// excursion of seed 002, Results):
+//  - MakeSyntheticRecovery: quiet standing (theta = 0) until a smooth push
+//    of push_duration_s (default 0.3 s) at t = 0, then the delayed-PD
+//    response of eq. (3);
+//  - MakeSyntheticRelease: seed 002's protocol, a still lean theta_s held
+//    against a force released at t = 0; the controller regulates theta_s
+//    until the release is sensed at tau (output_error_fit.h, "Force-release
+//    model"): eq. (3) plus the input p theta_s on [0, tau).
 #pragma once
 
 #include <cmath>
@@ -30,13 +36,16 @@ struct SyntheticTrial {
   double excursion_rad = 3.87 * kDegree;
   double push_direction = 1.0;
   double push_duration_s = 0.3;
+  /// Sample times are t = -1 + sample_phase_s + k / rate: a phase puts the
+  /// perturbation instant t = 0 between samples.
+  double sample_phase_s = 0.0;
   std::uint64_t seed = 1;
 };
 
 inline RecoveryRecording MakeSyntheticRecovery(const SyntheticTrial& trial) {
   const DelayedPdParameters prm{trial.a, trial.p, trial.d, trial.tau};
   DdeSimulationOptions options;
-  options.output_start_s = -1.0;
+  options.output_start_s = -1.0 + trial.sample_phase_s;
   options.duration_s = trial.duration_s;
   options.sample_rate_hz = trial.sample_rate_hz;
   // Linear model: scale the push so that the peak is the requested one.
@@ -52,6 +61,39 @@ inline RecoveryRecording MakeSyntheticRecovery(const SyntheticTrial& trial) {
   recording.time_s = sim.time_s;
   recording.theta_rad = sim.theta_rad.array() + trial.posture_offset_rad;
   return recording;
+}
+
+inline RecoveryRecording MakeSyntheticRelease(const SyntheticTrial& trial) {
+  const DelayedPdParameters prm{trial.a, trial.p, trial.d, trial.tau};
+  DdeSimulationOptions options;
+  options.output_start_s = -1.0 + trial.sample_phase_s;
+  options.duration_s = trial.duration_s;
+  options.sample_rate_hz = trial.sample_rate_hz;
+  // The held input ends at tau, a node of the simulator's step (which
+  // divides tau); the factor keeps the node itself out of it.
+  auto held = [&](double lean) -> InputFunction {
+    const double p = trial.p, tau = trial.tau;
+    return [=](double t) { return t < tau * (1.0 - 1e-12) ? p * lean : 0.0; };
+  };
+  const SimulatedRecovery unit = SimulateDelayedPd(prm, LinearHistory(1.0, 0.0), held(1.0), options);
+  const double lean = trial.push_direction * trial.excursion_rad /
+                      unit.clean_theta_rad.cwiseAbs().maxCoeff();
+  options.noise_sd_rad = trial.noise_sd_rad;
+  options.seed = trial.seed;
+  const SimulatedRecovery sim = SimulateDelayedPd(prm, LinearHistory(lean, 0.0), held(lean), options);
+  RecoveryRecording recording;
+  recording.time_s = sim.time_s;
+  recording.theta_rad = sim.theta_rad.array() + trial.posture_offset_rad;
+  return recording;
+}
+
+/// The lean theta_s of MakeSyntheticRelease (noise-free peak / lean ratio).
+inline double SyntheticReleaseLean(const SyntheticTrial& trial) {
+  SyntheticTrial clean = trial;
+  clean.noise_sd_rad = 0.0;
+  clean.posture_offset_rad = 0.0;
+  const RecoveryRecording r = MakeSyntheticRelease(clean);
+  return r.theta_rad(0);
 }
 
 }  // namespace balance::recovery::testing
