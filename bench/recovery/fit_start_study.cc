@@ -9,6 +9,8 @@
 //  2. the default FitRecovery (output-error) over seeds 1..N with t1 at
 //     the maximum excursion and at the end of the push: mean and worst tau
 //     error, worst p and d error, and how many seeds meet the acceptance.
+//  3. the same for a brief 50 ms push (t1 = its end) and for seed 002's
+//     release of a held force (t1 = release instant, kForceRelease).
 // Usage: recovery_fit_start_study [seeds=8]
 #include <cmath>
 #include <cstdio>
@@ -37,8 +39,13 @@ const Case kCases[] = {{0.10, 5.4, 3.6, 95, 1.92}, {0.10, 4.8, 3.2, 62, 1.84},
                        {0.15, 5.4, 3.6, 77, 1.76}, {0.15, 6.0, 3.9, 83, 1.78},
                        {0.20, 5.4, 3.6, 50, 1.61}, {0.20, 5.0, 3.4, 70, 1.73}};
 
-SyntheticTrial TrialOf(const Case& c) {
+// Perturbation of the synthetic trial and the matching fit start.
+enum class Design { kSmoothPush, kBriefPush, kRelease };
+constexpr double kBriefPushS = 0.05;
+
+SyntheticTrial TrialOf(const Case& c, Design design = Design::kSmoothPush) {
   SyntheticTrial t;
+  if (design == Design::kBriefPush) t.push_duration_s = kBriefPushS;
   t.a = ComputeInvertedPendulum({c.mass, c.height, std::nullopt}).a;
   t.tau = c.tau;
   t.p = c.p;
@@ -141,6 +148,56 @@ void SubjectMeanTable(double t1, int subjects, int trials) {
   }
 }
 
+RecoveryRecording Make(const SyntheticTrial& t, Design design) {
+  return design == Design::kRelease ? testing::MakeSyntheticRelease(t) : MakeSyntheticRecovery(t);
+}
+
+RecoveryFitOptions OptionsFor(Design design) {
+  RecoveryFitOptions o;
+  o.window.max_excursion_time_s = design == Design::kBriefPush ? kBriefPushS
+                                  : design == Design::kRelease  ? 0.0
+                                                                : SyntheticTrial{}.push_duration_s;
+  if (design == Design::kRelease) o.start_model = FitStartModel::kForceRelease;
+  return o;
+}
+
+// Bound and fits for the brief push and the release (free initial state).
+void DesignTable(Design design, int seeds) {
+  std::printf("\n%s, seeds 1..%d: Cramer-Rao SD, mean / rms / worst tau error, worst p / d, met\n",
+              design == Design::kRelease ? "Release of a held force, t1 = t0"
+                                         : "Brief 50 ms push, t1 = push end",
+              seeds);
+  for (const Case& c : kCases) {
+    SyntheticTrial clean = TrialOf(c, design);
+    clean.noise_sd_rad = 0.0;
+    const RecoveryFitOptions fo = OptionsFor(design);
+    const RecoveryRecording r = Make(clean, design);
+    const PreparedRecovery s = PrepareRecovery(r, DetectRecoveryWindow(r, fo.window), fo.differentiator);
+    OutputErrorFitOptions o;
+    o.max_step_s = 1e-3;
+    o.model_force_release = design == Design::kRelease;
+    const double bound = DelayCramerRaoSd(s, clean.a, c.p, c.d, c.tau, 0.02 * kDegree, o);
+    double mean = 0.0, ms = 0.0, worst = 0.0, worst_p = 0.0, worst_d = 0.0;
+    int met = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      SyntheticTrial trial = TrialOf(c, design);
+      trial.seed = static_cast<std::uint64_t>(seed);
+      const RecoveryFit f = FitRecovery(Make(trial, design), trial.a, fo);
+      const double e = f.tau_s - c.tau;
+      const double ep = std::abs(f.p / c.p - 1.0), ed = std::abs(f.d / c.d - 1.0);
+      mean += e / seeds;
+      ms += e * e / seeds;
+      worst = std::max(worst, std::abs(e));
+      worst_p = std::max(worst_p, ep);
+      worst_d = std::max(worst_d, ed);
+      if (std::abs(e) <= 0.005 && ep <= 0.05 && ed <= 0.05 && !f.outside_stable_region) ++met;
+    }
+    std::printf("%-6.2f (%.1f, %.1f) bound %5.2f ms  %+6.2f / %5.2f / %5.2f ms  %5.2f%% / %5.2f%%  %d/%d\n",
+                c.tau, c.p, c.d, 1e3 * bound, 1e3 * mean, 1e3 * std::sqrt(ms), 1e3 * worst,
+                100 * worst_p, 100 * worst_d, met, seeds);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,5 +220,7 @@ int main(int argc, char** argv) {
   FitTable(push_end, seeds, true);
   FitTable(push_end, seeds, false);
   SubjectMeanTable(push_end, seeds, 20);
+  DesignTable(Design::kBriefPush, seeds);
+  DesignTable(Design::kRelease, seeds);
   return 0;
 }

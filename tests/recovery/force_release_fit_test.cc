@@ -84,8 +84,9 @@ TEST(ForceReleaseFitTest, FreeResponseModelCannotExplainARelease) {
 }
 
 // Issue 3 acceptance from the release instant (0.02 deg noise, 120 Hz):
-// tau within 5 ms, p and d within 5 %. Measured over seeds 1-40: 40/40 at
-// 0.15 and 0.20 s (worst 3.0 / 2.4 / 1.7 / 1.9 ms).
+// tau within 5 ms, p and d within 5 %. Measured over seeds 1-40
+// (recovery_fit_start_study): 40/40 at 0.15 and 0.20 s (worst 2.8 / 2.3 /
+// 1.8 / 2.0 ms).
 void ExpectAcceptance(const Case& c) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const SyntheticTrial trial = TrialOf(c, seed);
@@ -123,7 +124,7 @@ double CramerRaoSd(const Case& c) {
 // 1.7 ms is what "every seed within 5 ms" needs), 30-fold below the
 // maximum-excursion fit's 400 ms, and the fit attains it (RMS over seeds
 // 1-8 / bound in [0.5, 1.5]: the 95 % range of a chi_8 ratio is
-// [0.52, 1.41]; measured over 40 seeds 1.01 / 0.99, 38 / 36 of 40 within
+// [0.52, 1.41]; measured over 40 seeds 1.00 / 0.97, 39 / 36 of 40 within
 // 5 ms).
 TEST(ForceReleaseAcceptance, Tau010EfficientFromRelease) {
   for (const Case& c : {kTau010, kTau010Low}) {
