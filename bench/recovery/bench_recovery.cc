@@ -3,6 +3,9 @@
 // 17 + 11 delays, noise- and offset-compensated, then the refinement: Arg 0
 // none, 1 eq. (11) Ceres, 2 output-error = the default), then summarized
 // (Table 1 statistics, (p*, d*), (p-hat, d-hat), H1-H3 and Welch tests).
+// Arg 1 picks the perturbation and fit start: 0 smooth 0.3 s push, t1 =
+// maximum excursion; 1 the same push, t1 = its end; 2 a brief 50 ms push,
+// t1 = its end; 3 seed 002's force release, t1 = t0 (kForceRelease).
 // Target (issue 3): <= 200 ms. Baseline in the same run: a 256 x 256 dense
 // matrix product (machine-speed reference for the ratio in docs).
 #include <string>
@@ -19,7 +22,7 @@ namespace {
 
 using namespace balance::recovery;
 
-std::vector<RecoveryRecording> MakeSubject() {
+std::vector<RecoveryRecording> MakeSubject(long start) {
   std::vector<RecoveryRecording> trials;
   for (int i = 0; i < 20; ++i) {
     testing::SyntheticTrial t;
@@ -29,22 +32,24 @@ std::vector<RecoveryRecording> MakeSubject() {
     t.duration_s = 12.0;
     t.seed = 100 + i;
     t.push_direction = i < 10 ? 1.0 : -1.0;
-    trials.push_back(testing::MakeSyntheticRecovery(t));
+    if (start == 2) t.push_duration_s = 0.05;
+    trials.push_back(start == 3 ? testing::MakeSyntheticRelease(t) : testing::MakeSyntheticRecovery(t));
   }
   return trials;
 }
 
 void BM_FitAndSummarizeSubject(benchmark::State& state) {
-  const std::vector<RecoveryRecording> trials = MakeSubject();
+  const long start = state.range(1);
+  const std::vector<RecoveryRecording> trials = MakeSubject(start);
   const double a = 0.75;
   RecoveryFitOptions options;
   const RecoveryRefinement methods[] = {RecoveryRefinement::kNone,
                                         RecoveryRefinement::kEquationErrorCeres,
                                         RecoveryRefinement::kOutputError};
   options.refinement_method = methods[state.range(0)];
-  // Arg 3 = 1: t1 given at the end of the push (docs/recovery.md, "Window
-  // start") instead of the detected maximum excursion.
-  if (state.range(1) != 0) options.window.max_excursion_time_s = 0.3;
+  const double given_t1[] = {0.0, 0.3, 0.05, 0.0};
+  if (start != 0) options.window.max_excursion_time_s = given_t1[start];
+  if (start == 3) options.start_model = FitStartModel::kForceRelease;
   for (auto _ : state) {
     std::vector<TrialEstimate> estimates;
     for (int i = 0; i < 20; ++i) {
@@ -56,12 +61,13 @@ void BM_FitAndSummarizeSubject(benchmark::State& state) {
     SubjectSummary summary = SummarizeSubject(a, estimates);
     benchmark::DoNotOptimize(summary);
   }
-  state.SetLabel(std::string(ToString(options.refinement_method)) +
-                 (state.range(1) != 0 ? ", t1 = push end" : ", t1 = max excursion"));
+  const char* labels[] = {", t1 = max excursion", ", t1 = push end", ", brief push, t1 = its end",
+                          ", force release, t1 = t0"};
+  state.SetLabel(std::string(ToString(options.refinement_method)) + labels[start]);
 }
 BENCHMARK(BM_FitAndSummarizeSubject)
-    ->ArgNames({"method", "push_end"})
-    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({2, 1})
+    ->ArgNames({"method", "start"})
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({2, 1})->Args({2, 2})->Args({2, 3})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Baseline_MatMul256(benchmark::State& state) {
