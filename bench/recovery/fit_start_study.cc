@@ -21,7 +21,6 @@
 #include <Eigen/Dense>
 
 #include "core/recovery/output_error_fit.h"
-#include "core/recovery/pendulum_model.h"
 #include "core/recovery/recovery_fit.h"
 #include "tests/recovery/synthetic_recovery.h"
 
@@ -32,26 +31,35 @@ using testing::kDegree;
 using testing::MakeSyntheticRecovery;
 using testing::SyntheticTrial;
 
-struct Case {
-  double tau, p, d, mass, height;
-};
-const Case kCases[] = {{0.10, 5.4, 3.6, 95, 1.92}, {0.10, 4.8, 3.2, 62, 1.84},
-                       {0.15, 5.4, 3.6, 77, 1.76}, {0.15, 6.0, 3.9, 83, 1.78},
-                       {0.20, 5.4, 3.6, 50, 1.61}, {0.20, 5.0, 3.4, 70, 1.73}};
+using Case = testing::AcceptanceCase;
+const auto& kCases = testing::kAcceptanceCases;
 
 // Perturbation of the synthetic trial and the matching fit start.
 enum class Design { kSmoothPush, kBriefPush, kRelease };
 constexpr double kBriefPushS = 0.05;
 
 SyntheticTrial TrialOf(const Case& c, Design design = Design::kSmoothPush) {
-  SyntheticTrial t;
+  SyntheticTrial t = testing::TrialOf(c);
   if (design == Design::kBriefPush) t.push_duration_s = kBriefPushS;
-  t.a = ComputeInvertedPendulum({c.mass, c.height, std::nullopt}).a;
-  t.tau = c.tau;
-  t.p = c.p;
-  t.d = c.d;
   return t;
 }
+
+// Per-case error statistics over seeds; "met" = issue 3's acceptance.
+struct ErrorStats {
+  double mean = 0.0, mean_square = 0.0, worst = 0.0, worst_p = 0.0, worst_d = 0.0;
+  int met = 0, count = 0;
+  void Add(const RecoveryFit& f, const Case& c) {
+    const double e = f.tau_s - c.tau;
+    const double ep = std::abs(f.p / c.p - 1.0), ed = std::abs(f.d / c.d - 1.0);
+    ++count;
+    mean += (e - mean) / count;
+    mean_square += (e * e - mean_square) / count;
+    worst = std::max(worst, std::abs(e));
+    worst_p = std::max(worst_p, ep);
+    worst_d = std::max(worst_d, ed);
+    if (std::abs(e) <= 0.005 && ep <= 0.05 && ed <= 0.05 && !f.outside_stable_region) ++met;
+  }
+};
 
 RecoveryFitOptions OptionsWithStart(std::optional<double> t1) {
   RecoveryFitOptions o;
@@ -89,26 +97,17 @@ void FitTable(std::optional<double> t1, int seeds, bool free_state) {
   std::printf("%-6s %-11s %10s %10s %10s %9s %9s %6s\n", "tau", "(p, d)", "mean dtau", "rms dtau",
               "worst dtau", "worst p", "worst d", "met");
   for (const Case& c : kCases) {
-    double mean = 0.0, worst = 0.0, worst_p = 0.0, worst_d = 0.0, ms = 0.0;
-    int met = 0;
+    ErrorStats st;
     for (int seed = 1; seed <= seeds; ++seed) {
       SyntheticTrial trial = TrialOf(c);
       trial.seed = static_cast<std::uint64_t>(seed);
       RecoveryFitOptions o = OptionsWithStart(t1);
       o.output_error.fit_initial_state = free_state;
-      const RecoveryFit f = FitRecovery(MakeSyntheticRecovery(trial), trial.a, o);
-      const double e = f.tau_s - c.tau;
-      const double ep = std::abs(f.p / c.p - 1.0), ed = std::abs(f.d / c.d - 1.0);
-      mean += e / seeds;
-      ms += e * e / seeds;
-      worst = std::max(worst, std::abs(e));
-      worst_p = std::max(worst_p, ep);
-      worst_d = std::max(worst_d, ed);
-      if (std::abs(e) <= 0.005 && ep <= 0.05 && ed <= 0.05 && !f.outside_stable_region) ++met;
+      st.Add(FitRecovery(MakeSyntheticRecovery(trial), trial.a, o), c);
     }
     std::printf("%-6.2f (%.1f, %.1f) %+8.2f ms %7.2f ms %8.2f ms %8.2f%% %8.2f%% %3d/%d\n", c.tau, c.p,
-                c.d, 1e3 * mean, 1e3 * std::sqrt(ms), 1e3 * worst, 100 * worst_p, 100 * worst_d, met,
-                seeds);
+                c.d, 1e3 * st.mean, 1e3 * std::sqrt(st.mean_square), 1e3 * st.worst,
+                100 * st.worst_p, 100 * st.worst_d, st.met, seeds);
   }
 }
 
@@ -177,24 +176,15 @@ void DesignTable(Design design, int seeds) {
     o.max_step_s = 1e-3;
     o.model_force_release = design == Design::kRelease;
     const double bound = DelayCramerRaoSd(s, clean.a, c.p, c.d, c.tau, 0.02 * kDegree, o);
-    double mean = 0.0, ms = 0.0, worst = 0.0, worst_p = 0.0, worst_d = 0.0;
-    int met = 0;
+    ErrorStats st;
     for (int seed = 1; seed <= seeds; ++seed) {
       SyntheticTrial trial = TrialOf(c, design);
       trial.seed = static_cast<std::uint64_t>(seed);
-      const RecoveryFit f = FitRecovery(Make(trial, design), trial.a, fo);
-      const double e = f.tau_s - c.tau;
-      const double ep = std::abs(f.p / c.p - 1.0), ed = std::abs(f.d / c.d - 1.0);
-      mean += e / seeds;
-      ms += e * e / seeds;
-      worst = std::max(worst, std::abs(e));
-      worst_p = std::max(worst_p, ep);
-      worst_d = std::max(worst_d, ed);
-      if (std::abs(e) <= 0.005 && ep <= 0.05 && ed <= 0.05 && !f.outside_stable_region) ++met;
+      st.Add(FitRecovery(Make(trial, design), trial.a, fo), c);
     }
     std::printf("%-6.2f (%.1f, %.1f) bound %5.2f ms  %+6.2f / %5.2f / %5.2f ms  %5.2f%% / %5.2f%%  %d/%d\n",
-                c.tau, c.p, c.d, 1e3 * bound, 1e3 * mean, 1e3 * std::sqrt(ms), 1e3 * worst,
-                100 * worst_p, 100 * worst_d, met, seeds);
+                c.tau, c.p, c.d, 1e3 * bound, 1e3 * st.mean, 1e3 * std::sqrt(st.mean_square),
+                1e3 * st.worst, 100 * st.worst_p, 100 * st.worst_d, st.met, seeds);
   }
 }
 

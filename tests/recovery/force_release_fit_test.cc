@@ -18,26 +18,17 @@ namespace {
 
 using testing::kDegree;
 using testing::MakeSyntheticRelease;
-using testing::SubjectA;
 using testing::SyntheticReleaseLean;
 using testing::SyntheticTrial;
 
-struct Case {
-  double tau, p, d, mass, height;
-};
-const Case kTau010{0.10, 5.4, 3.6, 95, 1.92}, kTau010Low{0.10, 4.8, 3.2, 62, 1.84};
-const Case kTau015{0.15, 5.4, 3.6, 77, 1.76}, kTau015High{0.15, 6.0, 3.9, 83, 1.78};
-const Case kTau020{0.20, 5.4, 3.6, 50, 1.61}, kTau020Low{0.20, 5.0, 3.4, 70, 1.73};
-
-SyntheticTrial TrialOf(const Case& c, std::uint64_t seed) {
-  SyntheticTrial t;
-  t.a = SubjectA(c.mass, c.height);
-  t.tau = c.tau;
-  t.p = c.p;
-  t.d = c.d;
-  t.seed = seed;
-  return t;
-}
+using Case = testing::AcceptanceCase;
+using testing::kTau010;
+using testing::kTau010Low;
+using testing::kTau015;
+using testing::kTau015High;
+using testing::kTau020;
+using testing::kTau020Low;
+using testing::TrialOf;
 
 RecoveryFitOptions FromRelease(double t0 = 0.0) {
   RecoveryFitOptions o;

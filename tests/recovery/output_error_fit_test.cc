@@ -18,7 +18,6 @@ namespace {
 
 using testing::kDegree;
 using testing::MakeSyntheticRecovery;
-using testing::SubjectA;
 using testing::SyntheticTrial;
 
 struct Prepared {
@@ -108,19 +107,18 @@ TEST(OutputErrorFitTest, NoiseFreeRecoversParametersExactly) {
 // the caller give t1 ("detect t1 (maximum excursion) unless given"):
 // `window_start_s` empty detects it (the paper's protocol), kPushEnd gives
 // the end of the synthetic push, from when eq. (3) holds again.
-struct NoisyCase {
-  double tau, p, d, mass, height;
-};
+using NoisyCase = testing::AcceptanceCase;
+using testing::kTau010;
+using testing::kTau010Low;
+using testing::kTau015;
+using testing::kTau015High;
+using testing::kTau020;
+using testing::kTau020Low;
 constexpr double kPushEnd = 0.3;  // SyntheticTrial::push_duration_s, push at t = 0
 
-SyntheticTrial TrialOf(const NoisyCase& c, std::uint64_t seed, double push_duration_s = kPushEnd) {
-  SyntheticTrial trial;
+SyntheticTrial PushTrial(const NoisyCase& c, std::uint64_t seed, double push_duration_s = kPushEnd) {
+  SyntheticTrial trial = testing::TrialOf(c, seed);
   trial.push_duration_s = push_duration_s;
-  trial.a = SubjectA(c.mass, c.height);
-  trial.tau = c.tau;
-  trial.p = c.p;
-  trial.d = c.d;
-  trial.seed = seed;
   return trial;
 }
 
@@ -134,7 +132,7 @@ void ExpectAcceptance(const NoisyCase& c, std::initializer_list<std::uint64_t> s
                       std::optional<double> window_start_s = std::nullopt,
                       double push_duration_s = kPushEnd) {
   for (std::uint64_t seed : seeds) {
-    const SyntheticTrial trial = TrialOf(c, seed, push_duration_s);
+    const SyntheticTrial trial = PushTrial(c, seed, push_duration_s);
     const RecoveryFit fit =
         FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(window_start_s));
     ASSERT_EQ(fit.refinement_method, RecoveryRefinement::kOutputError);
@@ -149,9 +147,6 @@ void ExpectAcceptance(const NoisyCase& c, std::initializer_list<std::uint64_t> s
   }
 }
 
-const NoisyCase kTau010{0.10, 5.4, 3.6, 95, 1.92}, kTau010Low{0.10, 4.8, 3.2, 62, 1.84};
-const NoisyCase kTau015{0.15, 5.4, 3.6, 77, 1.76}, kTau015High{0.15, 6.0, 3.9, 83, 1.78};
-const NoisyCase kTau020{0.20, 5.4, 3.6, 50, 1.61}, kTau020Low{0.20, 5.0, 3.4, 70, 1.73};
 
 // t1 = maximum excursion (the paper's protocol): met at tau = 0.20 s.
 TEST(OutputErrorAcceptance, Tau020) {
@@ -199,7 +194,7 @@ TEST(OutputErrorAcceptance, BriefPushFromPushEndTau020) {
 // residual as small as the calibrated fit's (the opposite sign of c doubles
 // the offset term instead: R grows by (2 (p - a) delta)^2 t_p ~ 2e-2).
 TEST(OutputErrorFitTest, ReportsTheResidualOffsetWithItsSign) {
-  SyntheticTrial trial = TrialOf(kTau015, 1);
+  SyntheticTrial trial = PushTrial(kTau015, 1);
   trial.noise_sd_rad = 0.0;
   trial.posture_offset_rad = 0.5 * kDegree;
   RecoveryFitOptions o = StartAt(kPushEnd);
@@ -220,7 +215,7 @@ TEST(OutputErrorAcceptance, Tau015UnbiasedAndBetterThanSweep) {
   double mean_error = 0.0, oe_abs = 0.0, sweep_abs = 0.0;
   const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
   for (std::uint64_t seed : seeds) {
-    const SyntheticTrial trial = TrialOf(kTau015, seed);
+    const SyntheticTrial trial = PushTrial(kTau015, seed);
     const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a);
     mean_error += (fit.tau_s - trial.tau) / static_cast<double>(seeds.size());
     oe_abs += std::abs(fit.tau_s - trial.tau);
@@ -240,7 +235,7 @@ TEST(OutputErrorAcceptance, Tau015UnbiasedAndBetterThanSweep) {
 // corrupts J (at 1/120 s the tau = 0.10 s push-end bound came out 1.5 ms
 // instead of 5.8 ms; at 1 ms it is the same for tau steps 1e-5..1e-3 s).
 double DelayCramerRaoSd(const NoisyCase& c, std::optional<double> window_start_s) {
-  SyntheticTrial trial = TrialOf(c, 1);
+  SyntheticTrial trial = PushTrial(c, 1);
   trial.noise_sd_rad = 0.0;
   const RecoveryRecording r = MakeSyntheticRecovery(trial);
   const RecoveryFitOptions fo = StartAt(window_start_s);
@@ -280,7 +275,7 @@ TEST(OutputErrorAcceptance, FromPushEndTau010EfficientAndSubjectMeanWithin5ms) {
     const double bound = DelayCramerRaoSd(c, kPushEnd);
     double mean_square = 0.0;
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      const SyntheticTrial trial = TrialOf(c, seed);
+      const SyntheticTrial trial = PushTrial(c, seed);
       const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(kPushEnd));
       mean_square += std::pow(fit.tau_s - c.tau, 2) / 8.0;
     }
@@ -291,7 +286,7 @@ TEST(OutputErrorAcceptance, FromPushEndTau010EfficientAndSubjectMeanWithin5ms) {
     double tau = 0.0, p = 0.0, d = 0.0;
     constexpr int kTrials = 20;
     for (int k = 0; k < kTrials; ++k) {
-      SyntheticTrial trial = TrialOf(c, 1000 + static_cast<std::uint64_t>(k));
+      SyntheticTrial trial = PushTrial(c, 1000 + static_cast<std::uint64_t>(k));
       trial.push_direction = k % 2 == 0 ? 1.0 : -1.0;
       const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a, StartAt(kPushEnd));
       tau += fit.tau_s / kTrials;

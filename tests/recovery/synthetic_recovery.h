@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 #include "core/recovery/dde_simulator.h"
 #include "core/recovery/pendulum_model.h"
@@ -42,49 +43,68 @@ struct SyntheticTrial {
   std::uint64_t seed = 1;
 };
 
-inline RecoveryRecording MakeSyntheticRecovery(const SyntheticTrial& trial) {
+// Simulates eq. (3) for a perturbation that is linear in `scale` (history
+// and input scaled together; `perturbation(scale)` returns both), with the
+// scale that makes the peak |theta| the trial's excursion: the model is
+// linear, so the scaling is exact.
+template <class Perturbation>
+RecoveryRecording SimulateScaled(const SyntheticTrial& trial, const Perturbation& perturbation) {
   const DelayedPdParameters prm{trial.a, trial.p, trial.d, trial.tau};
   DdeSimulationOptions options;
   options.output_start_s = -1.0 + trial.sample_phase_s;
   options.duration_s = trial.duration_s;
   options.sample_rate_hz = trial.sample_rate_hz;
-  // Linear model: scale the push so that the peak is the requested one.
-  const SimulatedRecovery unit =
-      SimulateDelayedPd(prm, LinearHistory(0.0, 0.0), SmoothPulse(1.0, 0.0, trial.push_duration_s), options);
-  const double peak = unit.clean_theta_rad.cwiseAbs().maxCoeff();
+  const auto [unit_history, unit_input] = perturbation(1.0);
+  const SimulatedRecovery unit = SimulateDelayedPd(prm, unit_history, unit_input, options);
+  const double scale =
+      trial.push_direction * trial.excursion_rad / unit.clean_theta_rad.cwiseAbs().maxCoeff();
   options.noise_sd_rad = trial.noise_sd_rad;
   options.seed = trial.seed;
-  const SimulatedRecovery sim = SimulateDelayedPd(
-      prm, LinearHistory(0.0, 0.0),
-      SmoothPulse(trial.push_direction * trial.excursion_rad / peak, 0.0, trial.push_duration_s), options);
+  const auto [history, input] = perturbation(scale);
+  const SimulatedRecovery sim = SimulateDelayedPd(prm, history, input, options);
   RecoveryRecording recording;
   recording.time_s = sim.time_s;
   recording.theta_rad = sim.theta_rad.array() + trial.posture_offset_rad;
   return recording;
 }
 
+inline RecoveryRecording MakeSyntheticRecovery(const SyntheticTrial& trial) {
+  return SimulateScaled(trial, [&](double scale) {
+    return std::pair<HistoryFunction, InputFunction>(
+        LinearHistory(0.0, 0.0), SmoothPulse(scale, 0.0, trial.push_duration_s));
+  });
+}
+
 inline RecoveryRecording MakeSyntheticRelease(const SyntheticTrial& trial) {
-  const DelayedPdParameters prm{trial.a, trial.p, trial.d, trial.tau};
-  DdeSimulationOptions options;
-  options.output_start_s = -1.0 + trial.sample_phase_s;
-  options.duration_s = trial.duration_s;
-  options.sample_rate_hz = trial.sample_rate_hz;
   // The held input ends at tau, a node of the simulator's step (which
   // divides tau); the factor keeps the node itself out of it.
-  auto held = [&](double lean) -> InputFunction {
-    const double p = trial.p, tau = trial.tau;
-    return [=](double t) { return t < tau * (1.0 - 1e-12) ? p * lean : 0.0; };
-  };
-  const SimulatedRecovery unit = SimulateDelayedPd(prm, LinearHistory(1.0, 0.0), held(1.0), options);
-  const double lean = trial.push_direction * trial.excursion_rad /
-                      unit.clean_theta_rad.cwiseAbs().maxCoeff();
-  options.noise_sd_rad = trial.noise_sd_rad;
-  options.seed = trial.seed;
-  const SimulatedRecovery sim = SimulateDelayedPd(prm, LinearHistory(lean, 0.0), held(lean), options);
-  RecoveryRecording recording;
-  recording.time_s = sim.time_s;
-  recording.theta_rad = sim.theta_rad.array() + trial.posture_offset_rad;
-  return recording;
+  const double p = trial.p, tau = trial.tau;
+  return SimulateScaled(trial, [=](double lean) {
+    return std::pair<HistoryFunction, InputFunction>(
+        LinearHistory(lean, 0.0), [=](double t) { return t < tau * (1.0 - 1e-12) ? p * lean : 0.0; });
+  });
+}
+
+/// Issue 3's acceptance cases: tau in {0.10, 0.15, 0.20} s, (p, d) around
+/// the paper's means (5.4, 3.6), a of a seed 002 subject (Table 3 mass and
+/// height, eq. 4).
+struct AcceptanceCase {
+  double tau, p, d, mass, height;
+};
+inline constexpr AcceptanceCase kTau010{0.10, 5.4, 3.6, 95, 1.92}, kTau010Low{0.10, 4.8, 3.2, 62, 1.84};
+inline constexpr AcceptanceCase kTau015{0.15, 5.4, 3.6, 77, 1.76}, kTau015High{0.15, 6.0, 3.9, 83, 1.78};
+inline constexpr AcceptanceCase kTau020{0.20, 5.4, 3.6, 50, 1.61}, kTau020Low{0.20, 5.0, 3.4, 70, 1.73};
+inline constexpr AcceptanceCase kAcceptanceCases[] = {kTau010, kTau010Low, kTau015,
+                                                      kTau015High, kTau020, kTau020Low};
+
+inline SyntheticTrial TrialOf(const AcceptanceCase& c, std::uint64_t seed = 1) {
+  SyntheticTrial trial;
+  trial.a = SubjectA(c.mass, c.height);
+  trial.tau = c.tau;
+  trial.p = c.p;
+  trial.d = c.d;
+  trial.seed = seed;
+  return trial;
 }
 
 /// The lean theta_s of MakeSyntheticRelease (noise-free peak / lean ratio).
