@@ -16,19 +16,9 @@
 namespace balance::recovery {
 namespace {
 
-using testing::kDegree;
-using testing::MakeSyntheticRelease;
-using testing::SyntheticReleaseLean;
-using testing::SyntheticTrial;
+using namespace testing;  // synthetic_recovery.h
 
 using Case = testing::AcceptanceCase;
-using testing::kTau010;
-using testing::kTau010Low;
-using testing::kTau015;
-using testing::kTau015High;
-using testing::kTau020;
-using testing::kTau020Low;
-using testing::TrialOf;
 
 RecoveryFitOptions FromRelease(double t0 = 0.0) {
   RecoveryFitOptions o;

@@ -16,9 +16,7 @@
 namespace balance::recovery {
 namespace {
 
-using testing::kDegree;
-using testing::MakeSyntheticRecovery;
-using testing::SyntheticTrial;
+using namespace testing;  // synthetic_recovery.h
 
 struct Prepared {
   RecoveryFit sweep;
@@ -108,12 +106,6 @@ TEST(OutputErrorFitTest, NoiseFreeRecoversParametersExactly) {
 // `window_start_s` empty detects it (the paper's protocol), kPushEnd gives
 // the end of the synthetic push, from when eq. (3) holds again.
 using NoisyCase = testing::AcceptanceCase;
-using testing::kTau010;
-using testing::kTau010Low;
-using testing::kTau015;
-using testing::kTau015High;
-using testing::kTau020;
-using testing::kTau020Low;
 constexpr double kPushEnd = 0.3;  // SyntheticTrial::push_duration_s, push at t = 0
 
 SyntheticTrial PushTrial(const NoisyCase& c, std::uint64_t seed, double push_duration_s = kPushEnd) {
