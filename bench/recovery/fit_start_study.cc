@@ -38,7 +38,7 @@ const auto& kCases = testing::kAcceptanceCases;
 enum class Design { kSmoothPush, kBriefPush, kRelease };
 constexpr double kBriefPushS = 0.05;
 
-SyntheticTrial TrialOf(const Case& c, Design design = Design::kSmoothPush) {
+SyntheticTrial DesignTrial(const Case& c, Design design = Design::kSmoothPush) {
   SyntheticTrial t = testing::TrialOf(c);
   if (design == Design::kBriefPush) t.push_duration_s = kBriefPushS;
   return t;
@@ -68,7 +68,7 @@ RecoveryFitOptions OptionsWithStart(std::optional<double> t1) {
 }
 
 double CramerRaoTauSd(const Case& c, std::optional<double> t1, bool free_state) {
-  SyntheticTrial trial = TrialOf(c);
+  SyntheticTrial trial = DesignTrial(c);
   trial.noise_sd_rad = 0.0;
   const RecoveryRecording r = MakeSyntheticRecovery(trial);
   const RecoveryFitOptions fo = OptionsWithStart(t1);
@@ -86,7 +86,7 @@ double CramerRaoTauSd(const Case& c, std::optional<double> t1, bool free_state) 
 }
 
 double DetectedT1(const Case& c) {
-  SyntheticTrial trial = TrialOf(c);
+  SyntheticTrial trial = DesignTrial(c);
   trial.noise_sd_rad = 0.0;
   return DetectRecoveryWindow(MakeSyntheticRecovery(trial)).t1_s;
 }
@@ -99,7 +99,7 @@ void FitTable(std::optional<double> t1, int seeds, bool free_state) {
   for (const Case& c : kCases) {
     ErrorStats st;
     for (int seed = 1; seed <= seeds; ++seed) {
-      SyntheticTrial trial = TrialOf(c);
+      SyntheticTrial trial = DesignTrial(c);
       trial.seed = static_cast<std::uint64_t>(seed);
       RecoveryFitOptions o = OptionsWithStart(t1);
       o.output_error.fit_initial_state = free_state;
@@ -127,7 +127,7 @@ void SubjectMeanTable(double t1, int subjects, int trials) {
     for (int subject = 1; subject <= subjects; ++subject) {
       double tau = 0.0, p = 0.0, d = 0.0;
       for (int k = 0; k < trials; ++k) {
-        SyntheticTrial trial = TrialOf(c);
+        SyntheticTrial trial = DesignTrial(c);
         trial.seed = static_cast<std::uint64_t>(subject * 1000 + k);
         trial.push_direction = k % 2 == 0 ? 1.0 : -1.0;
         const RecoveryFit f = FitRecovery(MakeSyntheticRecovery(trial), trial.a, OptionsWithStart(t1));
@@ -167,7 +167,7 @@ void DesignTable(Design design, int seeds) {
                                          : "Brief 50 ms push, t1 = push end",
               seeds);
   for (const Case& c : kCases) {
-    SyntheticTrial clean = TrialOf(c, design);
+    SyntheticTrial clean = DesignTrial(c, design);
     clean.noise_sd_rad = 0.0;
     const RecoveryFitOptions fo = OptionsFor(design);
     const RecoveryRecording r = Make(clean, design);
@@ -178,7 +178,7 @@ void DesignTable(Design design, int seeds) {
     const double bound = DelayCramerRaoSd(s, clean.a, c.p, c.d, c.tau, 0.02 * kDegree, o);
     ErrorStats st;
     for (int seed = 1; seed <= seeds; ++seed) {
-      SyntheticTrial trial = TrialOf(c, design);
+      SyntheticTrial trial = DesignTrial(c, design);
       trial.seed = static_cast<std::uint64_t>(seed);
       st.Add(FitRecovery(Make(trial, design), trial.a, fo), c);
     }

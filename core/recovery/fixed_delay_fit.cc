@@ -71,7 +71,9 @@ Eigen::VectorXd HeldReferenceIndicator(const PreparedRecovery& prepared, double 
   for (Eigen::Index k = 0; k < count; ++k) {
     const double since_start =
         static_cast<double>(k) * prepared.sample_period_s + prepared.fit_start_offset_s;
-    indicator(k) = since_start < tau_s ? 1.0 : 0.0;
+    // Off from t0 + tau on (the output-error input ends at that node); the
+    // margin keeps a sample exactly there off despite rounding.
+    indicator(k) = since_start < tau_s - 1e-9 * prepared.sample_period_s ? 1.0 : 0.0;
   }
   return indicator;
 }
@@ -101,8 +103,7 @@ PreparedRecovery PrepareRecovery(const RecoveryRecording& recording,
   out.theta_ddot = std::move(sg.second);
   out.fit_begin = window.fit_begin_index;
   out.fit_end = window.fit_end_index;
-  out.fit_start_offset_s = std::clamp(window.t1_s - window.model_start_s, 0.0,
-                                      0.999 * window.sample_period_s);
+  out.fit_start_offset_s = std::max(window.t1_s - window.model_start_s, 0.0);
   out.differentiator_weights =
       SavitzkyGolayCentralWeights(differentiator, window.sample_period_s);
   const Eigen::Index w = out.differentiator_weights.cols();

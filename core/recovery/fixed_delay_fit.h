@@ -26,7 +26,8 @@ struct PreparedRecovery {
   Eigen::VectorXd theta_ddot;  ///< theta'' [rad/s^2]
   Eigen::Index fit_begin = 0;  ///< first sample of [t1, t1 + tp]
   Eigen::Index fit_end = 0;    ///< last sample (inclusive)
-  /// t(fit_begin) - model start, in [0, sample_period_s): > 0 when a given
+  /// t(fit_begin) - model start, >= 0 (below one sample period up to the
+  /// time-stamp tolerance): > 0 when a given
   /// t1 (a release instant) falls between samples. The output-error model
   /// and the release indicator of eq. (11) start at t(fit_begin) - this.
   double fit_start_offset_s = 0.0;

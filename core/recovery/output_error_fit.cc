@@ -33,6 +33,25 @@ State Hermite(const HermiteBasis& b, const State& y0, const State& m0,
   return b.h00 * y0 + (b.h10 * step) * m0 + b.h01 * y1 + (b.h11 * step) * m1;
 }
 
+// The smoothed measured signal (SG value and slope, cubic Hermite) at
+// `since_start` seconds after the model start t(fit_begin) - offset.
+struct HistoryPoint {
+  double value = 0.0, slope = 0.0;
+};
+HistoryPoint SmoothedHistoryAt(const PreparedRecovery& s, double since_start) {
+  const double h = s.sample_period_s;
+  const double q = static_cast<double>(s.fit_begin) + (since_start - s.fit_start_offset_s) / h;
+  Eigen::Index i = static_cast<Eigen::Index>(std::floor(q));
+  i = std::clamp<Eigen::Index>(i, 0, s.theta.size() - 2);
+  const HermiteBasis b = EvaluateHermiteBasis(q - static_cast<double>(i));
+  HistoryPoint out;
+  out.value = b.h00 * s.theta(i) + b.h10 * h * s.theta_dot(i) + b.h01 * s.theta(i + 1) +
+              b.h11 * h * s.theta_dot(i + 1);
+  out.slope = (b.dh00 * s.theta(i) + b.dh01 * s.theta(i + 1)) / h + b.dh10 * s.theta_dot(i) +
+              b.dh11 * s.theta_dot(i + 1);
+  return out;
+}
+
 struct WindowSolution {
   Eigen::MatrixXd columns;  // N x 5, the five solutions at the window samples
   bool finite = true;
@@ -58,17 +77,10 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
 
   // Measured history theta_h(s), theta_h'(s) at s = t1 + (j + f) step, j < 0.
   auto history = [&](long j, double f, State* x, State* v) {
-    const double q = static_cast<double>(s.fit_begin) +
-                     ((static_cast<double>(j) + f) * step - offset) / h;
-    Eigen::Index i = static_cast<Eigen::Index>(std::floor(q));
-    i = std::clamp<Eigen::Index>(i, 0, s.theta.size() - 2);
-    const HermiteBasis b = EvaluateHermiteBasis(q - static_cast<double>(i));
-    const double value = b.h00 * s.theta(i) + b.h10 * h * s.theta_dot(i) +
-                         b.h01 * s.theta(i + 1) + b.h11 * h * s.theta_dot(i + 1);
-    const double slope = (b.dh00 * s.theta(i) + b.dh01 * s.theta(i + 1)) / h +
-                         b.dh10 * s.theta_dot(i) + b.dh11 * s.theta_dot(i + 1);
-    *x = Column(value, 0.0, 0.0, -1.0, 0.0);
-    *v = Column(slope, 0.0, 0.0, 0.0, 0.0);
+    const double since_start = (static_cast<double>(j) + f) * step;
+    const HistoryPoint hp = SmoothedHistoryAt(s, since_start);
+    *x = Column(hp.value, 0.0, 0.0, -1.0, 0.0);
+    *v = Column(hp.slope, 0.0, 0.0, 0.0, 0.0);
   };
 
   std::vector<State> xs(steps + 1), vs(steps + 1), acc_left(steps + 1),
@@ -157,10 +169,12 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
     columns.push_back(w.columns.col(2));
     if (fit_offset) columns.push_back(w.columns.col(3).array() + 1.0);
   } else {
-    // Continuity with the measured history: x(t1) = theta_h(t1) - delta,
+    // Continuity with the measured history at the model start t1 (between
+    // samples when fit_start_offset_s > 0): x(t1) = theta_h(t1) - delta,
     // x'(t1) = theta_h'(t1).
-    out.x0 = s.theta(s.fit_begin);
-    out.v0 = s.theta_dot(s.fit_begin);
+    const HistoryPoint start = SmoothedHistoryAt(s, 0.0);
+    out.x0 = start.value;
+    out.v0 = start.slope;
     fixed += out.x0 * initial + out.v0 * w.columns.col(2);
     if (fit_offset) {
       columns.push_back(w.columns.col(3).array() + 1.0 - initial.array());

@@ -100,8 +100,11 @@ bool RecoveryFitOptions::IsValid(std::string* error) const {
     if (!window.max_excursion_time_s) {
       return fail("start_model kForceRelease needs window.max_excursion_time_s = the release instant t0");
     }
-    if (EffectiveRefinement() == RecoveryRefinement::kEquationErrorCeres) {
-      return fail("start_model kForceRelease supports refinement kOutputError or kNone");
+    if (EffectiveRefinement() != RecoveryRefinement::kOutputError) {
+      // The eq. (11) sweep alone is biased there: the SG theta'' smears the
+      // jumps at t0 and t0 + tau (noise-free tau = 0.10 s: +5 ms, p -4 %).
+      return fail("start_model kForceRelease needs refinement_method kOutputError "
+                  "(and refine_continuously false)");
     }
   }
   if (output_error.tau_min_s >= tau_max_s) {
@@ -173,7 +176,6 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
   fit.refinement_method = options.EffectiveRefinement();
   fit.start_model = options.start_model;
   const bool release = options.start_model == FitStartModel::kForceRelease;
-  double held_term = best.held_reference_term;  // e = -p x_r of eq. (11)
 
   if (fit.refinement_method == RecoveryRefinement::kOutputError) {
     OutputErrorFitOptions o = options.output_error;
@@ -191,7 +193,9 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
     // delta).
     const double delta = fit.output_error.posture_offset_rad;
     fit.residual_constant = (a - fit.p) * delta;
-    held_term = release ? -fit.p * (fit.output_error.held_reference_rad - delta) : 0.0;
+    const double held_term =
+        release ? -fit.p * (fit.output_error.held_reference_rad - delta) : 0.0;
+    fit.held_reference_rad = release ? fit.output_error.held_reference_rad : 0.0;
     fit.residual = EvaluateResidualCost(prepared, a, fit.p, fit.d, fit.tau_s,
                                         fit.residual_constant, held_term);
     const double total = EvaluateTotalCost(prepared, a);
@@ -225,9 +229,6 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
   if (std::abs(fit.p - a) > 1e-12) {
     // c = (a - p) delta (a calibrated theta that is delta above the model).
     fit.residual_posture_offset_rad = fit.residual_constant / (a - fit.p);
-    if (release) {
-      fit.held_reference_rad = fit.residual_posture_offset_rad - held_term / fit.p;
-    }
   }
   fit.gamma1 = DecayRate(a, fit.tau_s, fit.p, fit.d);
   fit.outside_stable_region = !(fit.gamma1 < 0.0);

@@ -41,7 +41,8 @@ enum class FitStartModel {
   /// the controller acts on the pre-release reference posture until
   /// t0 + tau (output_error_fit.h, "Force-release model"), so the reaction
   /// at t0 + tau is inside the window and tau is sharply determined.
-  /// Requires window.max_excursion_time_s = t0 (from the release trigger).
+  /// Requires window.max_excursion_time_s = t0 (from the release trigger)
+  /// and the output-error refinement.
   kForceRelease,
 };
 const char* ToString(FitStartModel model);

@@ -130,9 +130,10 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
     Require(t1 >= t_first - half && t1 <= t_last + half, kFn,
             "options.max_excursion_time_s lies outside recording.time_s");
     i1 = FirstAtOrAfter(t, t1, dt);
-    // Strictly at or after the given instant (a release trigger between
-    // samples must not put a pre-release sample into the window).
-    while (i1 < n - 1 && t(i1) < t1 - 1e-6 * dt) ++i1;
+    // At or after the given instant (a release trigger between samples must
+    // not put a pre-release sample into the window), up to 1e-3 of a sample
+    // of time-stamp rounding (float32 clocks).
+    while (i1 < n - 1 && t(i1) < t1 - 1e-3 * dt) ++i1;
   } else {
     (theta.array() - tail_mean).abs().maxCoeff(&i1);
     window.t1_detected = true;

@@ -53,6 +53,28 @@ void CheckMarkers(const balance::v1::SagittalMarkers& m, const std::string& fiel
   }
 }
 
+// A given window start (t1_s or release_time_s) must leave the delay range
+// of history before it and the fit window after it, so that the error names
+// the start rather than the samples.
+void CheckWindowStart(const FitDelayedPdRequest& r, const balance::v1::RecoveryTrial& t,
+                      const std::string& field, Violations* v) {
+  constexpr double kDelayRangeS = 0.4;  // tau sweep [0, 0.4] s (seed 002)
+  const bool release = t.release_time_s() > 0;
+  const double start = release ? t.release_time_s() : t.t1_s();
+  const double period = r.sample_period_s();
+  if (!(start > 0) || !(period > 0) || !std::isfinite(period)) return;
+  const std::string name = Path(field, release ? "release_time_s" : "t1_s");
+  const int samples = t.has_markers() ? t.markers().x_size() / kMarkers : t.tilt_rad_size();
+  const double duration = period * (samples - 1);
+  const double window = r.fit_window_s() > 0 ? r.fit_window_s() : 10.0;
+  if (start < kDelayRangeS) {
+    v->Add(name, "needs at least 0.4 s of recording before it (the delayed history of the "
+                 "tau range [0, 0.4] s)");
+  } else if (start + window > duration + 0.5 * period) {
+    v->Add(name, "plus fit_window_s must not pass the end of the recording");
+  }
+}
+
 Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   Violations v;
   if (r->trials_size() == 0) v.Add("trials", "must hold at least one trial");
@@ -84,6 +106,7 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
     }
     CheckNonNegative(t.t1_s(), Path(field, "t1_s"), &v);
     CheckNonNegative(t.release_time_s(), Path(field, "release_time_s"), &v);
+    CheckWindowStart(*r, t, field, &v);
     if (t.t1_s() > 0 && t.release_time_s() > 0) {
       v.Add(Path(field, "release_time_s"), "give either t1_s or release_time_s, not both");
     }
@@ -171,6 +194,17 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
     f->set_held_reference_rad(fit.held_reference_rad);
     if (fit.outside_stable_region) {
       out->mutable_metadata()->add_warnings(field + ": fitted (p, d) is outside the stable region");
+    }
+    // The output-error residual of a right model is the tilt noise (RMS
+    // within ~10 %, docs/recovery.md); far above it the model or the given
+    // window start (e.g. a late release trigger) does not fit. The floor
+    // keeps noise-free data quiet.
+    if (fit.refinement_method == rc::RecoveryRefinement::kOutputError &&
+        fit.output_error.rms_rad > std::max(2.0 * fit.noise_sd_rad, 1e-5)) {
+      out->mutable_metadata()->add_warnings(
+          field + ": the model leaves a residual of " + std::to_string(fit.output_error.rms_rad) +
+          " rad RMS, over twice the noise SD estimated from the settled tail (" +
+          std::to_string(fit.noise_sd_rad) + " rad): check the window start and the recording");
     }
     rc::TrialEstimate e;
     e.direction = t.direction() == balance::v1::PUSH_DIRECTION_AP

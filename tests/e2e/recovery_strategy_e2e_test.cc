@@ -182,7 +182,23 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdFromForceRelease) {
   ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", negative, "trials[0].release_time_s");
   auto too_early = r;  // 0.2 s of history: less than the 0.4 s delay range
   too_early.mutable_trials(0)->set_release_time_s(0.2);
-  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", too_early, "trials[0].tilt_rad");
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", too_early, "trials[0].release_time_s");
+  auto too_late = r;  // 6 s + the 10 s window > the 15 s recording
+  too_late.mutable_trials(0)->set_release_time_s(6.0);
+  ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", too_late, "trials[0].release_time_s");
+
+  // A wrong trigger (0.3 s early, inside the still lean) is not an error,
+  // but its misfit is reported: the noise-free fit above leaves < 2e-6 rad.
+  auto has_misfit_warning = [](const balance::v1::FitDelayedPdResponse& response) {
+    for (const auto& w : response.metadata().warnings()) {
+      if (w.find("trials[0].tilt_rad: the model leaves a residual") != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(has_misfit_warning(out));
+  auto early_trigger = r;
+  early_trigger.mutable_trials(0)->set_release_time_s(0.7037);
+  EXPECT_TRUE(has_misfit_warning(Both(&Stub::FitDelayedPd, "/v1:fitDelayedPd", early_trigger)));
 }
 
 TEST_F(RecoveryStrategyE2e, FitDelayedPdErrorsNameTheField) {

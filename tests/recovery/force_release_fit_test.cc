@@ -48,6 +48,16 @@ TEST(ForceReleaseFitTest, NoiseFreeRecoversParametersAndLean) {
       EXPECT_NEAR(fit.held_reference_rad, lean, 1e-3 * std::abs(lean)) << where;
       EXPECT_NEAR(fit.output_error.held_reference_rad, fit.held_reference_rad, 1e-12);
       EXPECT_LT(fit.output_error.rms_rad, 2e-6) << where;  // 0.6 % of 0.02 deg
+
+      // x_r as a free parameter (fit_held_reference) finds the same point;
+      // x_r is then weakly determined (its column equals the response to a
+      // history offset, which the free initial state nearly spans): 0.14 %
+      // from the lean at tau = 0.20 s (measured), 0.3 % allowed.
+      RecoveryFitOptions free_reference = FromRelease();
+      free_reference.output_error.fit_held_reference = true;
+      const RecoveryFit g = FitRecovery(MakeSyntheticRelease(trial), trial.a, free_reference);
+      EXPECT_NEAR(g.tau_s, c.tau, 2e-4) << where << ": " << g.BriefReport();
+      EXPECT_NEAR(g.held_reference_rad, lean, 3e-3 * std::abs(lean)) << where;
     }
   }
 }
@@ -136,6 +146,10 @@ TEST(ForceReleaseFitTest, OptionsNameTheRule) {
   o.refine_continuously = true;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("kForceRelease"), std::string::npos) << error;
+  o = FromRelease();  // the eq. (11) sweep alone is biased by +5 ms there
+  o.refinement_method = RecoveryRefinement::kNone;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("kOutputError"), std::string::npos) << error;
   EXPECT_TRUE(FromRelease().IsValid(&error)) << error;
   EXPECT_STREQ(ToString(FitStartModel::kForceRelease), "force_release");
 }

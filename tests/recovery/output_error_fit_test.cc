@@ -180,6 +180,28 @@ TEST(OutputErrorAcceptance, BriefPushFromPushEndTau020) {
   ExpectAcceptance(kTau020Low, {1, 2, 3, 4, 5}, kBriefPush, kBriefPush);
 }
 
+// A given t1 between samples: the model starts at t1 itself, in both
+// initial-state modes, so moving the sample grid by 3.7 ms under the same
+// recovery leaves the noise-free fit where it was (measured: 0.02 ms free,
+// 0.18 ms continued state; starting the continued state at the first sample
+// instead moved tau by 2.0 ms).
+TEST(OutputErrorFitTest, GivenStartBetweenSamplesKeepsTheFit) {
+  for (bool free_state : {true, false}) {
+    double tau_at[2];
+    for (int i = 0; i < 2; ++i) {
+      SyntheticTrial trial = PushTrial(kTau015, 1);
+      trial.noise_sd_rad = 0.0;
+      trial.sample_phase_s = i == 0 ? 0.0 : 0.0037;
+      RecoveryFitOptions o = StartAt(kPushEnd);
+      o.output_error.fit_initial_state = free_state;
+      const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a, o);
+      EXPECT_NEAR(fit.window.model_start_s, kPushEnd, 1e-12);
+      tau_at[i] = fit.tau_s;
+    }
+    EXPECT_NEAR(tau_at[1], tau_at[0], 3e-4) << (free_state ? "free" : "continued") << " state";
+  }
+}
+
 // The reported eq. (11) residual and residual posture offset at the
 // output-error point use theta = x + delta: c = (a - p) delta. A recording
 // left uncalibrated with a 0.5 deg lean must report that lean and an eq. (11)

@@ -63,6 +63,36 @@ TEST(RecoveryWindowTest, GivenInstantsAreUsed) {
   EXPECT_NEAR(r.time_s(w.fit_end_index), 5.9, 0.5 / 120.0);
 }
 
+// A given t1 (a push end or a release trigger) starts the window at the
+// first sample at or after it, up to 1e-3 of a sample of time-stamp
+// rounding, and the model starts at the given instant itself.
+TEST(RecoveryWindowTest, GivenStartPicksTheFirstSampleAtOrAfterIt) {
+  const RecoveryRecording r = MakeSyntheticRecovery(SyntheticTrial{});  // t = -1 + k / 120
+  const double dt = 1.0 / 120.0;
+  const double on_sample = r.time_s(156);  // 0.3 s
+  struct Case {
+    double given;
+    Eigen::Index first;
+    double model_start;
+  };
+  const Case cases[] = {
+      {on_sample, 156, on_sample},                      // on a sample
+      {on_sample + 1e-7, 156, on_sample},               // float32-clock rounding: same sample
+      {on_sample - 1e-7, 156, on_sample - 1e-7},        // just before it
+      {on_sample + 0.3 * dt, 157, on_sample + 0.3 * dt}, // between samples: the next one
+      {on_sample - 0.3 * dt, 156, on_sample - 0.3 * dt},
+  };
+  for (const Case& c : cases) {
+    RecoveryWindowOptions o;
+    o.max_excursion_time_s = c.given;
+    const RecoveryWindow w = DetectRecoveryWindow(r, o);
+    EXPECT_EQ(w.fit_begin_index, c.first) << c.given;
+    EXPECT_DOUBLE_EQ(w.t1_s, r.time_s(c.first)) << c.given;
+    EXPECT_DOUBLE_EQ(w.model_start_s, c.model_start) << c.given;
+    EXPECT_FALSE(w.t1_detected);
+  }
+}
+
 TEST(RecoveryWindowTest, InvalidRecordingsNameTheField) {
   const RecoveryRecording good = MakeSyntheticRecovery(SyntheticTrial{});
   RecoveryRecording nan = good;
