@@ -335,11 +335,8 @@ TEST(IdentifyE2e, CohortStreamMatchesUnaryCalls) {
   bad.set_correlation_id("bad");
   bad.mutable_identify_system()->mutable_recording()->set_channel_count(2);
   ASSERT_TRUE(stream->Write(bad));
-  stream->WritesDone();
   std::vector<balance::v1::CohortResult> results;
-  balance::v1::CohortResult r;
-  while (stream->Read(&r)) results.push_back(r);
-  ASSERT_TRUE(stream->Finish().ok());
+  ASSERT_TRUE(FinishCohort(stream.get(), &results).ok());
   ASSERT_EQ(results.size(), 4u);
   for (uint32_t s = 0; s < 3; ++s) {
     EXPECT_EQ(results[s].correlation_id(), "subject-" + std::to_string(s));

@@ -266,11 +266,8 @@ TEST_F(MethodsE2e, MixedCohortStreamMatchesUnaryCalls) {
   item.Clear();
   item.set_correlation_id("empty");
   ASSERT_TRUE(stream->Write(item));
-  stream->WritesDone();
   std::vector<balance::v1::CohortResult> results;
-  balance::v1::CohortResult r;
-  while (stream->Read(&r)) results.push_back(r);
-  ASSERT_TRUE(stream->Finish().ok());
+  ASSERT_TRUE(FinishCohort(stream.get(), &results).ok());
   ASSERT_EQ(results.size(), 4u);
   auto same = [](auto a, auto b) {
     a.mutable_metadata()->clear_cache();

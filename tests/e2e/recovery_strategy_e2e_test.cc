@@ -12,6 +12,7 @@
 #include "core/recovery/dde_simulator.h"
 #include "server/transport/json_codec.h"
 #include "tests/e2e/both_transports_fixture.h"
+#include "tests/e2e/strategy_requests.h"
 #include "tests/e2e/test_server.h"
 
 namespace balance::e2e {
@@ -235,12 +236,7 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdErrorsNameTheField) {
 }
 
 balance::v1::AnalyzeStrategiesRequest Strategies(double mu, double sigma) {
-  balance::v1::AnalyzeStrategiesRequest r;
-  r.set_mu(mu);
-  r.set_sigma(sigma);
-  r.add_initial_angles_rad(5 * kDegree);  // theta_0 of Figs. 7-8
-  r.add_initial_angles_rad(10 * kDegree);
-  r.set_duration_s(4.0);
+  balance::v1::AnalyzeStrategiesRequest r = KuoFigure78Request(mu, sigma, 4.0);
   r.set_include_delay_margin(true);
   return r;
 }

@@ -19,6 +19,7 @@
 #include "server/service/validation.h"
 #include "server/transport/json_codec.h"
 #include "tests/e2e/both_transports_fixture.h"
+#include "tests/e2e/strategy_requests.h"
 #include "tests/e2e/test_server.h"
 #include "tests/strategy/three_link_body.h"
 
@@ -65,12 +66,7 @@ class StrategyE2e : public BothTransportsTest {
 };
 
 balance::v1::AnalyzeStrategiesRequest Analysis(double mu, double sigma, double dt) {
-  balance::v1::AnalyzeStrategiesRequest r;
-  r.set_mu(mu);
-  r.set_sigma(sigma);
-  r.add_initial_angles_rad(5 * kDegree);  // theta_0 of Figs. 7-8
-  r.add_initial_angles_rad(10 * kDegree);
-  r.set_duration_s(3.0);
+  balance::v1::AnalyzeStrategiesRequest r = KuoFigure78Request(mu, sigma, 3.0);
   r.set_sample_period_s(dt);
   r.mutable_options()->set_bypass_cache(true);  // each transport computes
   return r;

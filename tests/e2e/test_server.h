@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <grpcpp/grpcpp.h>
 
@@ -65,5 +66,16 @@ std::vector<std::pair<std::string, std::string>> RestFieldViolations(
     const std::string& body);
 /// error.status of a REST error body.
 std::string RestErrorStatus(const std::string& body);
+
+/// Closes the writing side of a ScoreCohort stream, appends every result to
+/// `results` and returns the call's final status.
+inline grpc::Status FinishCohort(
+    grpc::ClientReaderWriter<balance::v1::CohortRequest, balance::v1::CohortResult>* stream,
+    std::vector<balance::v1::CohortResult>* results) {
+  stream->WritesDone();
+  balance::v1::CohortResult r;
+  while (stream->Read(&r)) results->push_back(r);
+  return stream->Finish();
+}
 
 }  // namespace balance::e2e
