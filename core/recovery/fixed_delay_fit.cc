@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/QR>
@@ -219,8 +220,12 @@ FixedDelayFit FitGainsAtFixedDelay(const PreparedRecovery& prepared, double a,
   if (fit_offset) columns.push_back(Eigen::VectorXd::Ones(r.y.size()));
   // At tau shorter than the first sample the held input never acts on a
   // sample: the column is zero and e is not determined (left 0).
-  const bool held = fit_held_reference && HeldReferenceIndicator(prepared, tau_s).any();
-  if (held) columns.push_back(HeldReferenceIndicator(prepared, tau_s));
+  bool held = false;
+  if (fit_held_reference) {
+    Eigen::VectorXd indicator = HeldReferenceIndicator(prepared, tau_s);
+    held = indicator.any();
+    if (held) columns.push_back(std::move(indicator));
+  }
   const int k = static_cast<int>(columns.size());
   Eigen::MatrixXd normal(k, k);
   Eigen::VectorXd rhs(k);

@@ -15,18 +15,15 @@ namespace balance::recovery {
 
 namespace {
 
-// Five solutions of eq. (3) integrated together (columns): 0 the measured
+// Four solutions of eq. (3) integrated together (columns): 0 the measured
 // history with zero initial state, 1 x(t1) = 1, 2 x'(t1) = 1, 3 the history
-// x = -1 (the offset delta enters the initial function as -delta), 4 zero
-// history and state with the held-reference input p on [t1, t1 + tau) of
-// the force-release model (output_error_fit.h).
-using State = Eigen::Array<double, 5, 1>;
-
-State Column(double c0, double c1, double c2, double c3, double c4) {
-  State x;
-  x << c0, c1, c2, c3, c4;
-  return x;
-}
+// x = -1 (the offset delta enters the initial function as -delta).
+//
+// Column 3 is also the force-release model's held-reference response
+// (output_error_fit.h): with zero state, the input p x_r 1[t < t1 + tau]
+// gives x'' = a x + p x_r on [t1, t1 + tau) and eq. (3) after, exactly what
+// a history of -x_r gives (-p x(t - tau) = p x_r there, x'(t - tau) = 0).
+using State = Eigen::Array4d;
 
 State Hermite(const HermiteBasis& b, const State& y0, const State& m0,
               const State& y1, const State& m1, double step) {
@@ -53,7 +50,7 @@ HistoryPoint SmoothedHistoryAt(const PreparedRecovery& s, double since_start) {
 }
 
 struct WindowSolution {
-  Eigen::MatrixXd columns;  // N x 5, the five solutions at the window samples
+  Eigen::MatrixXd columns;  // N x 4, the four solutions at the window samples
   bool finite = true;
 };
 
@@ -63,8 +60,7 @@ struct WindowSolution {
 // otherwise the stored nodes (x, x') and (x', x'') by cubic Hermite. x''
 // may jump at the breaking points t1 + k tau, which are nodes, so left and
 // right limits are kept. The model starts at t(fit_begin) - offset (a given
-// t1 between samples); the held-reference input of column 4 acts on the
-// steps n < tau / step, so its end t1 + tau is a node too.
+// t1 between samples).
 WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
                                double d, double tau, double max_step) {
   const double h = s.sample_period_s;
@@ -79,15 +75,14 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
   auto history = [&](long j, double f, State* x, State* v) {
     const double since_start = (static_cast<double>(j) + f) * step;
     const HistoryPoint hp = SmoothedHistoryAt(s, since_start);
-    *x = Column(hp.value, 0.0, 0.0, -1.0, 0.0);
-    *v = Column(hp.slope, 0.0, 0.0, 0.0, 0.0);
+    *x = State(hp.value, 0.0, 0.0, -1.0);
+    *v = State(hp.slope, 0.0, 0.0, 0.0);
   };
 
   std::vector<State> xs(steps + 1), vs(steps + 1), acc_left(steps + 1),
       acc_right(steps + 1);
-  xs[0] = Column(0.0, 1.0, 0.0, 0.0, 0.0);
-  vs[0] = Column(0.0, 0.0, 1.0, 0.0, 0.0);
-  const State held_input = Column(0.0, 0.0, 0.0, 0.0, p);
+  xs[0] = State(0.0, 1.0, 0.0, 0.0);
+  vs[0] = State(0.0, 0.0, 1.0, 0.0);
   const HermiteBasis mid = EvaluateHermiteBasis(0.5);
   for (long n = 0; n < steps; ++n) {
     const long j = n - per_delay;
@@ -104,11 +99,8 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
       xd[2] = xs[j + 1];
       vd[2] = vs[j + 1];
     }
-    const bool holding = j < 0;  // t < t1 + tau
     auto rhs = [&](const State& x, int stage) {
-      State acc = a * x - p * xd[stage] - d * vd[stage];  // eq. (3)
-      if (holding) acc += held_input;
-      return acc;
+      return a * x - p * xd[stage] - d * vd[stage];  // eq. (3)
     };
     const State& x = xs[n];
     const State& v = vs[n];
@@ -123,7 +115,7 @@ WindowSolution IntegrateWindow(const PreparedRecovery& s, double a, double p,
   }
 
   WindowSolution out;
-  out.columns.resize(count, 5);
+  out.columns.resize(count, 4);
   for (Eigen::Index k = 0; k < count; ++k) {
     const double position = (static_cast<double>(k) * h + offset) / step;
     long n = std::clamp<long>(static_cast<long>(std::floor(position)), 0, steps - 1);
@@ -141,7 +133,7 @@ struct Projection {
   bool finite = true;
 };
 
-// theta_sim = X0 + x0 X1 + v0 X2 + delta (X3 + 1) [+ x_r X4]; (x0, v0,
+// theta_sim = X0 + x0 X1 + v0 X2 + delta (X3 + 1) [+ x_r X3]; (x0, v0,
 // delta[, x_r]) by least squares against the measured theta (variable
 // projection).
 Projection Project(const PreparedRecovery& s, double a, double p, double d,
@@ -158,11 +150,11 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
   const auto measured = s.theta_raw.segment(s.fit_begin, count);
   Eigen::VectorXd fixed = w.columns.col(0);
   // Force release with the reference tied to the released posture
-  // (x_r = x(t1)): x0 multiplies X1 + X4.
+  // (x_r = x(t1)): x0 multiplies X1 + X3 (column 3 is the held-reference response).
   const bool release = options.model_force_release;
   const bool tied = release && !options.fit_held_reference;
   const Eigen::VectorXd initial =
-      tied ? Eigen::VectorXd(w.columns.col(1) + w.columns.col(4)) : Eigen::VectorXd(w.columns.col(1));
+      tied ? Eigen::VectorXd(w.columns.col(1) + w.columns.col(3)) : Eigen::VectorXd(w.columns.col(1));
   std::vector<Eigen::VectorXd> columns;
   if (fit_initial_state) {
     columns.push_back(initial);
@@ -180,7 +172,7 @@ Projection Project(const PreparedRecovery& s, double a, double p, double d,
       columns.push_back(w.columns.col(3).array() + 1.0 - initial.array());
     }
   }
-  if (release && !tied) columns.push_back(w.columns.col(4));
+  if (release && !tied) columns.push_back(w.columns.col(3));
   out.simulated = fixed;
   if (!columns.empty()) {
     Eigen::MatrixXd basis(count, static_cast<Eigen::Index>(columns.size()));

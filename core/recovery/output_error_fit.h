@@ -40,8 +40,10 @@
 // a still pre-release lean (x = x_r) the body only falls passively
 // (x'' = a x) until t0 + tau, where theta'' jumps: the inflection point
 // at t0 + tau that seed 002 (Results) names as the reaction time. x_r is
-// one more linear parameter of the projection; t0 may fall between samples
-// (PreparedRecovery::fit_start_offset_s).
+// one more linear parameter of the projection, and its response needs no
+// extra integration: the held input equals the feedback to a history
+// shifted by -x_r, which the offset column already integrates. t0 may fall
+// between samples (PreparedRecovery::fit_start_offset_s).
 #pragma once
 
 #include <string>
