@@ -66,7 +66,7 @@ void CheckWindowStart(const FitDelayedPdRequest& r, const balance::v1::RecoveryT
   const std::string name = Path(field, release ? "release_time_s" : "t1_s");
   const int samples = t.has_markers() ? t.markers().x_size() / kMarkers : t.tilt_rad_size();
   const double duration = period * (samples - 1);
-  const double window = r.fit_window_s() > 0 ? r.fit_window_s() : 10.0;
+  const double window = r.fit_window_s();  // defaulted by Normalize before this
   if (start < kDelayRangeS) {
     v->Add(name, "needs at least 0.4 s of recording before it (the delayed history of the "
                  "tau range [0, 0.4] s)");
@@ -77,6 +77,7 @@ void CheckWindowStart(const FitDelayedPdRequest& r, const balance::v1::RecoveryT
 
 Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   Violations v;
+  if (r->fit_window_s() == 0) r->set_fit_window_s(10.0);  // t_p of the paper
   if (r->trials_size() == 0) v.Add("trials", "must hold at least one trial");
   if (static_cast<uint32_t>(r->trials_size()) > limits.max_trials) {
     v.Add("trials", "must hold at most " + std::to_string(limits.max_trials) + " trials");
@@ -125,7 +126,6 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   } else if (r->has_body()) {
     r->clear_body();  // a given directly: the body does not matter (same key)
   }
-  if (r->fit_window_s() == 0) r->set_fit_window_s(10.0);  // t_p of the paper
   CheckPositive(r->fit_window_s(), "fit_window_s", &v);
   return v.ToStatus();
 }
