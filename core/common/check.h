@@ -1,31 +1,52 @@
-// Input checks for core/ functions. A failed check throws
-// std::invalid_argument whose message names the function, the argument and
-// the rule it broke, e.g.
-//   "EstimateCr: trials[2] has 3 samples; lag m+1 = 11 needs at least 12".
-// The server maps std::invalid_argument to INVALID_ARGUMENT and forwards the
-// message, so messages must never contain sample values.
+// Input checks for core/ functions. A failed check throws InvalidInput that
+// carries three parts: the function, the argument it is about (as the
+// function names it: a parameter "sample_period", a member path "options.H",
+// an element "trials[2]") and the rule it broke, e.g.
+//   what()     "EstimateCr: trials[2] has 3 samples; lag m+1 = 11 needs at least 12"
+//   argument() "trials[2]"
+//   rule()     "has 3 samples; lag m+1 = 11 needs at least 12"
+// The server maps argument() to the request field path (each method's
+// adapter knows how its request feeds the core) and reports rule() as the
+// field violation, so messages must never contain sample values.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 
 namespace balance {
 
-/// Thrown for every violated precondition of a core function.
-class InvalidInput : public std::invalid_argument {
+/// The argument of a core function that a check is about: "sample_period",
+/// "options.H", "trials[2]", "trials[2].data". Built by the caller of
+/// Require, read by the server's field mapping.
+class Argument {
  public:
-  using std::invalid_argument::invalid_argument;
-};
+  Argument(const char* path) : path_(path) {}  // NOLINT: implicit by design
+  explicit Argument(std::string path) : path_(std::move(path)) {}
+  /// "name[index]".
+  template <typename Index>
+  Argument(std::string_view name, Index index)
+      : path_(std::string(name) + "[" + std::to_string(index) + "]") {}
 
-/// Thrown when the inputs are well formed but the numerics cannot produce a
-/// meaningful answer (singular system, no convergence, unstable fit).
-class NumericalFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+  /// "path.member".
+  Argument Member(std::string_view member) const {
+    return Argument(path_ + "." + std::string(member));
+  }
+  /// "path[index]".
+  template <typename Index>
+  Argument Element(Index index) const {
+    return Argument(path_ + "[" + std::to_string(index) + "]");
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
 };
 
 namespace internal {
@@ -37,14 +58,80 @@ std::string Concat(const Parts&... parts) {
   return out.str();
 }
 
+// "function: argument rule", or "function: rule" without an argument.
+inline std::string CheckMessage(const std::string& function,
+                                const std::string& argument,
+                                const std::string& rule) {
+  std::string out = function;
+  if (!out.empty()) out += ": ";
+  out += argument;
+  if (!argument.empty() && !rule.empty()) out += ' ';
+  out += rule;
+  return out;
+}
+
 }  // namespace internal
 
-/// Throws InvalidInput("<function>: <message parts...>") unless condition.
+/// Thrown for every violated precondition of a core function.
+class InvalidInput : public std::invalid_argument {
+ public:
+  /// A check that concerns no single argument (argument() is empty).
+  explicit InvalidInput(const std::string& message)
+      : std::invalid_argument(message), rule_(message) {}
+  InvalidInput(std::string function, std::string argument, std::string rule)
+      : std::invalid_argument(internal::CheckMessage(function, argument, rule)),
+        function_(std::move(function)),
+        argument_(std::move(argument)),
+        rule_(std::move(rule)) {}
+
+  const std::string& function() const { return function_; }
+  /// The offending argument as the core function names it; empty if none.
+  const std::string& argument() const { return argument_; }
+  /// The rule it broke (what() without the function and argument).
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string function_, argument_, rule_;
+};
+
+/// Thrown when the inputs are well formed but the numerics cannot produce a
+/// meaningful answer (singular system, no convergence, unstable fit). Like
+/// InvalidInput it may name the argument whose value caused it.
+class NumericalFailure : public std::runtime_error {
+ public:
+  explicit NumericalFailure(const std::string& message)
+      : std::runtime_error(message), rule_(message) {}
+  NumericalFailure(std::string function, std::string argument, std::string rule)
+      : std::runtime_error(internal::CheckMessage(function, argument, rule)),
+        function_(std::move(function)),
+        argument_(std::move(argument)),
+        rule_(std::move(rule)) {}
+
+  const std::string& function() const { return function_; }
+  const std::string& argument() const { return argument_; }
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string function_, argument_, rule_;
+};
+
+/// Throws InvalidInput(function, argument, parts...) unless condition:
+///   Require(n > m + 1, kFunction, Argument("trials", i), "has ", n, " samples");
 template <typename... Parts>
 inline void Require(bool condition, const char* function,
+                    const Argument& argument, const Parts&... parts) {
+  if (!condition) {
+    throw InvalidInput(function, argument.path(), internal::Concat(parts...));
+  }
+}
+
+/// Throws InvalidInput("<function>: <message parts...>") unless condition,
+/// for checks that concern no single argument (argument() is empty).
+template <typename First, typename... Parts>
+inline void Require(bool condition, const char* function, const First& first,
                     const Parts&... parts) {
   if (!condition) {
-    throw InvalidInput(internal::Concat(function, ": ", parts...));
+    throw InvalidInput(function, "", internal::Concat(first, parts...));
   }
 }
 

@@ -262,10 +262,14 @@ Status BalanceService::Compute(const MethodSpec& method,
     return s;
   } catch (const balance::InvalidInput& e) {
     return Status(Code::kInvalidArgument, e.what(),
-                  {FieldViolation{method.primary_field, e.what()}});
+                  {FieldViolation{method.arguments.ToRequestPath(e.argument(),
+                                                                 method.primary_field),
+                                  e.rule()}});
   } catch (const balance::NumericalFailure& e) {
     return Status(Code::kFailedPrecondition, e.what(),
-                  {FieldViolation{method.primary_field, e.what()}});
+                  {FieldViolation{method.arguments.ToRequestPath(e.argument(),
+                                                                 method.primary_field),
+                                  e.rule()}});
   } catch (const std::bad_alloc&) {
     return Status(Code::kResourceExhausted, "out of memory for this request");
   } catch (const std::exception&) {

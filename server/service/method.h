@@ -9,6 +9,7 @@
 
 #include <google/protobuf/message.h>
 
+#include "server/service/argument_map.h"
 #include "server/service/call_context.h"
 #include "server/service/limits.h"
 #include "server/service/status.h"
@@ -27,8 +28,11 @@ struct MethodSpec {
   bool available = false;
   /// Results are cached (pure function of the request).
   bool cacheable = true;
-  /// Field reported when the core rejects the input without a path.
+  /// Field reported when the core rejects the input naming no argument (or
+  /// one `arguments` does not map).
   std::string primary_field;
+  /// How the request feeds the core: core argument -> request field path.
+  ArgumentMap arguments;
   const google::protobuf::Message* request_prototype = nullptr;
   const google::protobuf::Message* response_prototype = nullptr;
   /// Validates and fills defaults in place (so equivalent requests hash
