@@ -1,0 +1,212 @@
+#include "core/imu/sway_measures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/FFT>
+
+#include "core/common/check.h"
+
+namespace balance::imu {
+namespace {
+
+constexpr const char* kFn = "ComputeSwayMeasures";
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::VectorXd Detrend(const Eigen::VectorXd& x, SwayDetrend mode) {
+  const Eigen::Index n = x.size();
+  if (mode == SwayDetrend::kNone) return x;
+  if (mode == SwayDetrend::kMean) return x.array() - x.mean();
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1));
+  const double tm = t.mean(), xm = x.mean();
+  const double slope = ((t.array() - tm) * (x.array() - xm)).sum() / (t.array() - tm).square().sum();
+  return x.array() - xm - slope * (t.array() - tm);
+}
+
+double PathLength1d(const Eigen::VectorXd& x) {
+  double sum = 0.0;
+  for (Eigen::Index k = 1; k < x.size(); ++k) sum += std::fabs(x(k) - x(k - 1));
+  return sum;
+}
+
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Largest distance between two points: the diameter of the convex hull
+// (Andrew's monotone chain), checked pairwise over the hull's vertices,
+// which are few for a sway path.
+double Diameter(const Eigen::VectorXd& ap, const Eigen::VectorXd& ml) {
+  std::vector<Eigen::Vector2d> p(ap.size());
+  for (Eigen::Index k = 0; k < ap.size(); ++k) p[k] = Eigen::Vector2d(ap(k), ml(k));
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p.size() == 2 ? (p[1] - p[0]).norm() : 0.0;
+  std::vector<Eigen::Vector2d> hull(2 * p.size());
+  std::size_t h = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (h >= 2 && Cross(hull[h - 2], hull[h - 1], p[i]) <= 0.0) --h;
+    hull[h++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, lower = h + 1; i-- > 0;) {
+    while (h >= lower && Cross(hull[h - 2], hull[h - 1], p[i]) <= 0.0) --h;
+    hull[h++] = p[i];
+  }
+  hull.resize(h > 1 ? h - 1 : h);
+  double best = 0.0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    for (std::size_t j = i + 1; j < hull.size(); ++j) {
+      best = std::max(best, (hull[i] - hull[j]).squaredNorm());
+    }
+  }
+  return std::sqrt(best);
+}
+
+void FrequencyMeasures(const Eigen::VectorXd& x, int segment, double dt, const SwayMeasureOptions& o,
+                       AxisSwayMeasures* out) {
+  const Eigen::VectorXd psd = WelchPsd(x, segment, dt);
+  const double df = 1.0 / (segment * dt);
+  double power = 0.0, moment = 0.0;
+  std::vector<std::pair<double, double>> bins;  // (f, P) in the band
+  for (Eigen::Index k = 0; k < psd.size(); ++k) {
+    const double f = static_cast<double>(k) * df;
+    if (f < o.band_low_hz || f > o.band_high_hz) continue;
+    bins.emplace_back(f, psd(k));
+    power += psd(k);
+    moment += f * psd(k);
+  }
+  out->mean_power_frequency = 0.0;
+  out->median_power_frequency = 0.0;
+  if (!(power > 0.0)) return;
+  out->mean_power_frequency = moment / power;
+  double cumulative = 0.0;
+  for (const auto& [f, p] : bins) {
+    if (cumulative + p >= 0.5 * power) {
+      out->median_power_frequency = f - 0.5 * df + df * (0.5 * power - cumulative) / p;
+      return;
+    }
+    cumulative += p;
+  }
+  out->median_power_frequency = bins.back().first;
+}
+
+}  // namespace
+
+bool SwayMeasureOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (detrend != SwayDetrend::kMean && detrend != SwayDetrend::kLinear && detrend != SwayDetrend::kNone) {
+    return fail("detrend must be a known SwayDetrend");
+  }
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
+    return fail("confidence must be in (0, 1)");
+  }
+  if (psd_segment_samples != 0 && psd_segment_samples < 4) {
+    return fail("psd_segment_samples must be 0 (automatic) or >= 4");
+  }
+  if (!std::isfinite(band_low_hz) || band_low_hz < 0.0 || !std::isfinite(band_high_hz) ||
+      !(band_high_hz > band_low_hz)) {
+    return fail("band must satisfy 0 <= band_low_hz < band_high_hz");
+  }
+  return true;
+}
+
+double FQuantileTwoDof(double confidence, double nu) {
+  // F(2, nu) has CDF 1 - (1 + 2x/nu)^(-nu/2); solve for x.
+  return 0.5 * nu * (std::pow(1.0 - confidence, -2.0 / nu) - 1.0);
+}
+
+Eigen::VectorXd WelchPsd(const Eigen::Ref<const Eigen::VectorXd>& x, int segment_samples,
+                         double sample_period) {
+  const int L = segment_samples;
+  const Eigen::Index n = x.size();
+  Eigen::VectorXd window(L);
+  for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * kPi * k / L);  // periodic Hann
+  const double window_power = window.squaredNorm();
+  const int hop = std::max(1, L / 2);
+  Eigen::VectorXd psd = Eigen::VectorXd::Zero(L / 2 + 1);
+  Eigen::FFT<double> fft;
+  std::vector<double> buffer(L);
+  std::vector<std::complex<double>> spectrum;
+  int segments = 0;
+  for (Eigen::Index start = 0; start + L <= n; start += hop) {
+    const double mean = x.segment(start, L).mean();
+    for (int k = 0; k < L; ++k) buffer[k] = (x(start + k) - mean) * window(k);
+    fft.fwd(spectrum, buffer);
+    for (int k = 0; k <= L / 2; ++k) psd(k) += std::norm(spectrum[k]);
+    ++segments;
+  }
+  psd *= sample_period / (window_power * std::max(segments, 1));
+  for (int k = 1; k < (L + 1) / 2; ++k) psd(k) *= 2.0;  // one-sided: not DC or Nyquist
+  return psd;
+}
+
+SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                                 double sample_period, const SwayMeasureOptions& options) {
+  std::string error;
+  Require(options.IsValid(&error), kFn, Argument("options"), error);
+  Require(std::isfinite(sample_period) && sample_period > 0.0 && sample_period <= 1.0, kFn,
+          Argument("sample_period"), "must be in (0, 1] s");
+  Require(samples.cols() == 2, kFn, Argument("samples"), "must have 2 columns (AP, ML)");
+  const Eigen::Index n = samples.rows();
+  Require(n >= 4, kFn, Argument("samples"), "has ", n, " rows; at least 4 are needed");
+  for (Eigen::Index r = 0; r < n; ++r) {
+    Require(samples.row(r).allFinite(), kFn, Argument("samples"), "row ", r,
+            " is not finite (NaN or Inf)");
+  }
+  int segment = options.psd_segment_samples;
+  if (segment == 0) {
+    segment = 4;
+    while (2 * segment <= std::min<Eigen::Index>(n, 2048)) segment *= 2;
+  }
+  Require(segment <= n, kFn, Argument("options.psd_segment_samples"), "is ", segment,
+          "; samples has only ", n, " rows");
+
+  const Eigen::VectorXd ap = Detrend(samples.col(0), options.detrend);
+  const Eigen::VectorXd ml = Detrend(samples.col(1), options.detrend);
+  const Eigen::VectorXd rd = (ap.array().square() + ml.array().square()).sqrt();
+  const double N = static_cast<double>(n);
+  SwayMeasures m;
+  m.num_samples = static_cast<int>(n);
+  m.duration_s = (N - 1.0) * sample_period;
+  m.psd_segment_samples = segment;
+
+  m.ap.mean_distance = ap.cwiseAbs().mean();
+  m.ml.mean_distance = ml.cwiseAbs().mean();
+  m.resultant.mean_distance = rd.mean();
+  m.ap.rms_distance = std::sqrt(ap.squaredNorm() / N);
+  m.ml.rms_distance = std::sqrt(ml.squaredNorm() / N);
+  m.resultant.rms_distance = std::sqrt(rd.squaredNorm() / N);
+  m.ap.range = ap.maxCoeff() - ap.minCoeff();
+  m.ml.range = ml.maxCoeff() - ml.minCoeff();
+  m.resultant.range = Diameter(ap, ml);
+  m.ap.path_length = PathLength1d(ap);
+  m.ml.path_length = PathLength1d(ml);
+  double path = 0.0;
+  for (Eigen::Index k = 1; k < n; ++k) path += std::hypot(ap(k) - ap(k - 1), ml(k) - ml(k - 1));
+  m.resultant.path_length = path;
+  for (AxisSwayMeasures* axis : {&m.ap, &m.ml, &m.resultant}) {
+    axis->mean_velocity = axis->path_length / m.duration_s;
+  }
+
+  // Moments about the mean even when detrend = kNone would leave one.
+  const double s_ap = (ap.array() - ap.mean()).square().sum() / N;
+  const double s_ml = (ml.array() - ml.mean()).square().sum() / N;
+  const double s_apml = ((ap.array() - ap.mean()) * (ml.array() - ml.mean())).sum() / N;
+  m.f_quantile = FQuantileTwoDof(options.confidence, N - 2.0);
+  m.confidence_ellipse_area =
+      2.0 * kPi * m.f_quantile * std::sqrt(std::max(0.0, s_ap * s_ml - s_apml * s_apml));
+
+  FrequencyMeasures(ap, segment, sample_period, options, &m.ap);
+  FrequencyMeasures(ml, segment, sample_period, options, &m.ml);
+  FrequencyMeasures(rd, segment, sample_period, options, &m.resultant);
+  return m;
+}
+
+}  // namespace balance::imu

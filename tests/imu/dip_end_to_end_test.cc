@@ -1,0 +1,157 @@
+// Synthetic end to end: the LQR-stabilised DIP of Lee, Zhang & Hogan 2021
+// (case 1, sigma_e = sigma_eta = 0.01, 5 trials x 9000 samples at 0.01 s)
+// is simulated by core/control, two IMUs (shank, trunk) are synthesised with
+// noise, gyro bias and a 15 deg mounting tilt, DeriveSwayStates turns them
+// back into [q1, q2, q1dot, q2dot], and both the states and the CR(10)
+// controller gain (eq. 13) are compared with the truth.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/control/controller_gain.h"
+#include "core/control/dip_simulator.h"
+#include "core/control/lee_paper_case.h"
+#include "core/control/normal_rng.h"
+#include "core/identification/estimators.h"
+#include "core/imu/sway_states.h"
+#include "core/imu/synthetic_imu.h"
+
+namespace balance::imu {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct Scenario {
+  control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
+  std::vector<Eigen::MatrixXd> truth;  // noise-free states x[t]
+  SwayStatesResult derived;
+  SyntheticSensorSpec shank, trunk;
+};
+
+SyntheticSensorSpec Spec(SensorPlacement placement, int segment, double height, std::uint64_t seed) {
+  SyntheticSensorSpec s;
+  s.placement = placement;
+  s.segment = segment;
+  s.height_on_segment = height;
+  s.anterior_offset = segment == 0 ? 0.05 : -0.12;  // front of the shin, on the back
+  s.mounting_pitch_rad = 15.0 * kDeg;
+  s.acceleration_noise_sd = 0.02;
+  s.angular_rate_noise_sd = 0.005;
+  s.angular_rate_bias = Eigen::Vector3d::Constant(0.01);
+  s.seed = seed;
+  return s;
+}
+
+const Scenario& GetScenario() {
+  static const Scenario scenario = [] {
+    Scenario s;
+    control::DipSimulationOptions o;  // dt 0.01, 9000 samples, 5 trials
+    o.sensory_noise_sd = 0.01;
+    o.motor_noise_sd = 0.01;
+    o.measurement_noise_sd = 0.0;  // the truth itself
+    o.initial_condition = control::InitialCondition::kStationary;
+    o.seed = 7;
+    s.truth = control::SimulateDip(s.paper.parameters, s.paper.lqr.K, o);
+    ImuRecording rec;
+    rec.sample_period = o.dt;
+    for (std::size_t i = 0; i < s.truth.size(); ++i) {
+      s.shank = Spec(SensorPlacement::kShank, 0, 0.30, 100 + i);
+      s.trunk = Spec(SensorPlacement::kTrunk, 1, 0.30, 200 + i);
+      ImuTrial trial;
+      trial.sensors.push_back(SynthesizeImu(s.truth[i], o.dt, PendulumKind::kDouble, s.shank));
+      trial.sensors.push_back(SynthesizeImu(s.truth[i], o.dt, PendulumKind::kDouble, s.trunk));
+      rec.trials.push_back(std::move(trial));
+    }
+    ImuOptions opt;
+    opt.still.fail_if_not_still = false;
+    s.derived = DeriveSwayStates(rec, opt);
+    for (const auto& c : s.derived.trials[0].calibration) std::printf("still acc sd %g gyro rms %g tilt %g\n", c.still_acceleration_magnitude_sd, c.still_angular_rate_rms, c.mounting_tilt_rad / kDeg);
+    return s;
+  }();
+  return scenario;
+}
+
+// Columns with their trial means removed: the mounting tilt and the mean
+// posture are indistinguishable to gravity, so the derived angles are
+// relative to the trial's mean posture (the whole-trial still window).
+Eigen::MatrixXd Centered(const Eigen::MatrixXd& x) { return x.rowwise() - x.colwise().mean(); }
+
+double Rms(const Eigen::VectorXd& e) { return std::sqrt(e.squaredNorm() / e.size()); }
+
+double GainError(const control::LeePaperCase& paper, const identification::TrialSet& set) {
+  identification::EstimatorOptions eo;  // CR(10), means removed
+  eo.compute_standard_errors = false;
+  const identification::Estimate est = identification::EstimateCr(set, eo);
+  const control::ContinuousGainEstimate gain =
+      control::EstimateContinuousGainFromDiscrete(paper.continuous, est.A, set.sample_period);
+  return control::RelativeSpectralError(paper.lqr.K, gain.K);  // e_K, eq. (20)
+}
+
+TEST(DipEndToEnd, RecoversJointAnglesWithinTwoTenthsOfADegree) {
+  const Scenario& s = GetScenario();
+  ASSERT_EQ(s.derived.model, SwayModel::kDoubleInvertedPendulum);
+  ASSERT_EQ(s.derived.trials.size(), s.truth.size());
+  for (std::size_t i = 0; i < s.truth.size(); ++i) {
+    const Eigen::MatrixXd err = Centered(s.derived.trials[i].states) - Centered(s.truth[i]);
+    // The brief's acceptance: 0.2 deg RMS per joint angle (Lee et al. 2021
+    // note IMU errors of 0.2-0.3 deg against ~0.1 deg of quiet sway).
+    EXPECT_LT(Rms(err.col(0)), 0.2 * kDeg) << "trial " << i << " q1";
+    EXPECT_LT(Rms(err.col(1)), 0.2 * kDeg) << "trial " << i << " q2";
+    std::printf("trial %zu: q1 err %.4f deg (sway SD %.4f), q2 err %.4f deg (SD %.4f), "
+                "rate err %.5f %.5f rad/s\n",
+                i, Rms(err.col(0)) / kDeg, Rms(Centered(s.truth[i]).col(0)) / kDeg,
+                Rms(err.col(1)) / kDeg, Rms(Centered(s.truth[i]).col(1)) / kDeg, Rms(err.col(2)),
+                Rms(err.col(3)));
+  }
+}
+
+TEST(DipEndToEnd, CalibrationFindsMountingTiltAndGyroBias) {
+  const Scenario& s = GetScenario();
+  for (const SwayTrialStates& trial : s.derived.trials) {
+    for (const SensorCalibration& cal : trial.calibration) {
+      // Mounting tilt 15 deg plus the trial's mean posture (sway means of
+      // hundredths of a degree): 0.2 deg bounds both.
+      EXPECT_NEAR(cal.mounting_tilt_rad, 15.0 * kDeg, 0.2 * kDeg);
+      // Bias estimate = bias + mean angular rate over 90 s (~1e-5 rad/s) +
+      // noise/sqrt(N) = 0.005 / 95 = 5e-5 rad/s; 3e-4 is > 5 SD.
+      EXPECT_NEAR(cal.gyro_bias(0), 0.01, 3e-4);
+      EXPECT_NEAR(cal.gyro_bias(1), 0.01, 3e-4);
+      EXPECT_NEAR(cal.gyro_bias(2), 0.01, 3e-4);
+    }
+  }
+  EXPECT_TRUE(s.derived.warnings.empty());
+}
+
+TEST(DipEndToEnd, Cr10GainErrorOnDerivedStatesComparableToDirectNoise) {
+  const Scenario& s = GetScenario();
+  identification::TrialSet derived, direct;
+  derived.sample_period = direct.sample_period = 0.01;
+  // The baseline adds white noise of the same per-channel RMS as the IMU
+  // pipeline's error, directly to the true states.
+  Eigen::Vector4d sq = Eigen::Vector4d::Zero();
+  long count = 0;
+  for (std::size_t i = 0; i < s.truth.size(); ++i) {
+    const Eigen::MatrixXd err = Centered(s.derived.trials[i].states) - Centered(s.truth[i]);
+    sq += err.colwise().squaredNorm().transpose();
+    count += err.rows();
+    derived.trials.push_back(s.derived.trials[i].states);
+  }
+  const Eigen::Vector4d sd = (sq / static_cast<double>(count)).cwiseSqrt();
+  control::NormalRng rng(99);
+  for (const Eigen::MatrixXd& x : s.truth) {
+    Eigen::MatrixXd z = x;
+    for (Eigen::Index t = 0; t < z.rows(); ++t) {
+      for (int c = 0; c < 4; ++c) z(t, c) += sd(c) * rng.Next();
+    }
+    direct.trials.push_back(z);
+  }
+  const double e_derived = GainError(s.paper, derived);
+  const double e_direct = GainError(s.paper, direct);
+  std::printf("e_K CR(10): derived states %.4f, true states + white noise %.4f (noise SD %g %g %g %g)\n",
+              e_derived, e_direct, sd(0), sd(1), sd(2), sd(3));
+  EXPECT_LT(e_derived, 1.5 * e_direct);
+}
+
+}  // namespace
+}  // namespace balance::imu
