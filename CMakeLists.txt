@@ -5,6 +5,12 @@ project(balance_id VERSION 0.2.0 LANGUAGES CXX)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# A rebuild on the same machine reuses unchanged objects when ccache is
+# installed (scripts/install-deps.sh installs it); a first build is unchanged.
+find_program(BALANCE_ID_CCACHE ccache)
+if(BALANCE_ID_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${BALANCE_ID_CCACHE})
+endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -10,6 +10,7 @@ set(BID_PROTO_FILES
   google/rpc/status.proto
   google/rpc/error_details.proto
   balance/v1/common.proto
+  balance/v1/assess.proto
   balance/v1/control.proto
   balance/v1/delay.proto
   balance/v1/identification.proto

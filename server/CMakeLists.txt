@@ -11,34 +11,25 @@ find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
-# Service layer + one adapter per core module. A module that is not (yet)
-# in the build is compiled out and its methods answer UNIMPLEMENTED.
+# Service layer: the method table and one adapter per core module.
 add_library(bid_server_service STATIC
   service/status.cc
   service/validation.cc
   service/balance_service.cc
+  service/method_table.cc
+  service/service_methods.cc
   service/lookup_result.cc
   service/identification_adapter.cc
   service/control_adapter.cc
   service/delay_adapter.cc
   service/recovery_adapter.cc
   service/strategy_adapter.cc
-  service/strategy_fit_adapter.cc)
-target_link_libraries(bid_server_service PUBLIC bid_proto bid_storage bid_common)
-# Modules whose adapters are wired; the others are compiled out until their
-# adapter lands (so a half-written module never breaks the server build).
-set(BID_SERVER_WIRED_MODULES "identification;control;delay;recovery;strategy" CACHE STRING
-  "Core modules the server adapters are compiled against")
-foreach(module identification control delay recovery strategy)
-  string(TOUPPER ${module} upper)
-  list(FIND BID_SERVER_WIRED_MODULES ${module} wired)
-  if(TARGET bid_${module} AND NOT wired EQUAL -1)
-    target_link_libraries(bid_server_service PUBLIC bid_${module})
-    target_compile_definitions(bid_server_service PRIVATE BID_HAVE_${upper}=1)
-  else()
-    target_compile_definitions(bid_server_service PRIVATE BID_HAVE_${upper}=0)
-  endif()
-endforeach()
+  service/strategy_fit_adapter.cc
+  service/assess_adapter.cc
+  service/assess_csv.cc)
+target_link_libraries(bid_server_service PUBLIC
+  bid_proto bid_storage bid_common nlohmann_json::nlohmann_json
+  bid_identification bid_control bid_delay bid_recovery bid_strategy bid_imu)
 
 add_library(bid_server_transport STATIC
   transport/access_log.cc

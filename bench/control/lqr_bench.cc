@@ -1,4 +1,4 @@
-// LQR 4-state solve time (issue 2 target: <= 20 us) with two baselines
+// LQR 4-state solve time (target: <= 20 us) with two baselines
 // measured in the same run: one 4x4 continuous Lyapunov solve (the inner
 // step of the Newton refinement) and a plain dynamic-size 4x4 product.
 #include <benchmark/benchmark.h>

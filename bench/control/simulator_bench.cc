@@ -1,4 +1,4 @@
-// Nonlinear DIP simulator throughput (issue 2 target: >= 5 M steps/s),
+// Nonlinear DIP simulator throughput (target: >= 5 M steps/s),
 // reported as items_per_second = simulated steps per second, with
 // baselines from the same run: drawing the 10 normals a step needs, and a
 // fixed-size 4x4 linear recursion x <- A x + w of the same length.

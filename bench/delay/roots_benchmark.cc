@@ -1,4 +1,4 @@
-// Speed of the rightmost-root search (issue 3 targets: <= 10 us per point on
+// Speed of the rightmost-root search (targets: <= 10 us per point on
 // one core, a 200 x 200 gamma_1 grid <= 0.5 s), reported with same-run
 // baselines: one evaluation of D (a complex exponential) and the dense
 // eigenproblem a 2(N+1) first-order collocation (DDE-BIFTOOL style) needs.

@@ -2,7 +2,7 @@
 // 90 s at 100 Hz, state [q1 q2 dq1 dq2]) against straightforward baselines
 // measured in the same run. Run on one core:
 //   taskset -c 0 ./bench_identification --benchmark_repetitions=5
-// Target (issue 2): CR(10) <= 0.5 ms; a numpy version takes ~5 ms.
+// Target: CR(10) <= 0.5 ms; a numpy version takes ~5 ms.
 #include <random>
 
 #include <benchmark/benchmark.h>

@@ -1,12 +1,12 @@
-// One subject of seed 002's protocol: 20 trials (10 PA + 10 AP) of 12 s at
+// One subject of the force-release protocol of Zelei et al. 2021: 20 trials (10 PA + 10 AP) of 12 s at
 // 120 Hz with 0.02 deg tilt noise, each fitted over t_p = 10 s (grid sweep
 // 17 + 11 delays, noise- and offset-compensated, then the refinement: Arg 0
 // none, 1 eq. (11) Ceres, 2 output-error = the default), then summarized
 // (Table 1 statistics, (p*, d*), (p-hat, d-hat), H1-H3 and Welch tests).
 // Arg 1 picks the perturbation and fit start: 0 smooth 0.3 s push, t1 =
 // maximum excursion; 1 the same push, t1 = its end; 2 a brief 50 ms push,
-// t1 = its end; 3 seed 002's force release, t1 = t0 (kForceRelease).
-// Target (issue 3): <= 200 ms. Baseline in the same run: a 256 x 256 dense
+// t1 = its end; 3 Zelei et al.'s force release, t1 = t0 (kForceRelease).
+// Target: <= 200 ms. Baseline in the same run: a 256 x 256 dense
 // matrix product (machine-speed reference for the ratio in docs).
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // Study of the fit-window start t1 (docs/recovery.md, "Window start"):
-// for the six synthetic acceptance cases (issue 3: tau in {0.10, 0.15,
+// for the six synthetic acceptance cases (tau in {0.10, 0.15,
 // 0.20} s, (p, d) around (5.4, 3.6), 120 Hz, 0.02 deg tilt noise) it prints
 //  1. the Cramer-Rao bound on the SD of tau, sigma^2 (J^T J)^-1 with J the
 //     Jacobian of the projected output-error simulation at the truth
@@ -9,7 +9,7 @@
 //  2. the default FitRecovery (output-error) over seeds 1..N with t1 at
 //     the maximum excursion and at the end of the push: mean and worst tau
 //     error, worst p and d error, and how many seeds meet the acceptance.
-//  3. the same for a brief 50 ms push (t1 = its end) and for seed 002's
+//  3. the same for a brief 50 ms push (t1 = its end) and for Zelei et al.'s
 //     release of a held force (t1 = release instant, kForceRelease).
 // Usage: recovery_fit_start_study [seeds=8]
 #include <cmath>
@@ -44,7 +44,7 @@ SyntheticTrial DesignTrial(const Case& c, Design design = Design::kSmoothPush) {
   return t;
 }
 
-// Per-case error statistics over seeds; "met" = issue 3's acceptance.
+// Per-case error statistics over seeds; "met" = the delayed-PD fit acceptance.
 struct ErrorStats {
   double mean = 0.0, mean_square = 0.0, worst = 0.0, worst_p = 0.0, worst_d = 0.0;
   int met = 0, count = 0;

@@ -1,4 +1,4 @@
-// The benchmark request of issue 5: 5 trials x 9000 samples x 4 channels
+// The benchmark request: 5 trials x 9000 samples x 4 channels
 // of a stable 4-state AR(1) process, fixed seed.
 #pragma once
 

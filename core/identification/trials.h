@@ -1,6 +1,6 @@
 // Multi-trial time series for the identification estimators of Lee, Zhang &
 // Hogan (2021), "Identifying human postural dynamics and control from
-// unperturbed balance" (seed 000): n_T trials of the measured output z_t.
+// unperturbed balance": n_T trials of the measured output z_t.
 #pragma once
 
 #include <vector>

@@ -1,5 +1,5 @@
 # bid_recovery: fitting delayed-PD balance models to push recoveries
-# (Zelei, Milton, Stepan & Insperger 2021, seed 002).
+# (Zelei, Milton, Stepan & Insperger 2021).
 find_package(Ceres REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 

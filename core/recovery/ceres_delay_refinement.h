@@ -25,7 +25,7 @@ struct DelayRefinementOptions {
   double loss_scale = 0.05;
   /// Levenberg-Marquardt iterations. Default 50.
   int max_iterations = 50;
-  /// Bounds of tau [s] during the refinement. Defaults [0, 0.4] (seed 002).
+  /// Bounds of tau [s] during the refinement. Defaults [0, 0.4] (Zelei et al. 2021).
   double tau_min_s = 0.0;
   double tau_max_s = 0.4;
 

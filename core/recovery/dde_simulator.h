@@ -47,7 +47,7 @@ struct DdeSimulationOptions {
   /// Largest integration step [s]; the step used is tau / ceil(tau / step)
   /// so that it divides tau. Default 1e-3 s (RK4 error ~1e-12 rad here).
   double max_step_s = 1e-3;
-  /// Output sampling rate [Hz]. Default 120 Hz (seed 002 motion capture).
+  /// Output sampling rate [Hz]. Default 120 Hz (Zelei et al. 2021 motion capture).
   double sample_rate_hz = 120.0;
   /// First output time [s]; may be negative to include the history.
   double output_start_s = 0.0;

@@ -1,4 +1,4 @@
-// Mean, SD, median and IQR as in Table 1 of seed 002.
+// Mean, SD, median and IQR as in Table 1 of Zelei et al. 2021.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // Residual cost of eq. (11) and its closed-form minimiser over (p, d) for a
-// fixed delay tau (seed 002, Methods "Parameter estimation").
+// fixed delay tau (Zelei et al. 2021, Methods "Parameter estimation").
 //
 // R(p, d, tau) = \int_{t1}^{t1+tp} (theta'' - a theta + p theta(t - tau)
 //                                   + d theta'(t - tau))^2 dt        (11)

@@ -31,7 +31,7 @@
 // Cramer-Rao Jacobian by differences must not straddle them: use a finer
 // step there, docs/recovery.md).
 //
-// Force-release model (model_force_release; seed 002's protocol, Methods
+// Force-release model (model_force_release; the force-release protocol of Zelei et al. 2021, Methods
 // "Procedure"): the subject leans against a held force, which is released
 // at t1 = t0. The controller keeps acting on the pre-release reference
 // posture x_r until the release is sensed, so for t >= t0
@@ -39,7 +39,7 @@
 // i.e. eq. (3) plus the held-reference input p x_r on [t0, t0 + tau). With
 // a still pre-release lean (x = x_r) the body only falls passively
 // (x'' = a x) until t0 + tau, where theta'' jumps: the inflection point
-// at t0 + tau that seed 002 (Results) names as the reaction time. x_r is
+// at t0 + tau that Zelei et al. 2021 (Results) names as the reaction time. x_r is
 // one more linear parameter of the projection, and its response needs no
 // extra integration: the held input equals the feedback to a history
 // shifted by -x_r, which the offset column already integrates. t0 may fall
@@ -61,7 +61,7 @@ struct OutputErrorFitOptions {
   /// floor set by the smoothed history), far below 0.02 deg = 3.5e-4 rad;
   /// half the cost of 1/240 s.
   double max_step_s = 1.0 / 120.0;
-  /// Bounds of tau [s]. Defaults [0.005, 0.4]: seed 002's sweep range; the
+  /// Bounds of tau [s]. Defaults [0.005, 0.4]: Zelei et al.'s sweep range; the
   /// lower bound keeps the step (<= tau) from vanishing.
   double tau_min_s = 0.005;
   double tau_max_s = 0.4;
@@ -79,7 +79,7 @@ struct OutputErrorFitOptions {
   /// RecoveryFitOptions::start_model.
   bool model_force_release = false;
   /// With model_force_release: fit x_r as a free linear parameter. Default
-  /// false: x_r = x(t1), the posture at the release. Seed 002 (Methods):
+  /// false: x_r = x(t1), the posture at the release. Zelei et al. 2021, (Methods):
   /// "the subject's preferred standing position was slightly tilted in
   /// order to resist the applied force", i.e. the controller regulated the
   /// lean it held. Measured at 0.02 deg noise, tau = 0.10 s: Cramer-Rao SD

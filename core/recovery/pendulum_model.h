@@ -1,4 +1,4 @@
-// Inverted pendulum parameters of a standing subject (seed 002, eqs. 1, 4, 5
+// Inverted pendulum parameters of a standing subject (Zelei et al. 2021, eqs. 1, 4, 5
 // and the "Parameter estimation" paragraph of Methods).
 #pragma once
 
@@ -10,10 +10,10 @@ namespace balance::recovery {
 /// Anthropometric and mechanical constants of the single inverted pendulum.
 /// Every constant of the paper is a field so that a lab can substitute its own.
 struct PendulumModelOptions {
-  /// v in J_G = v m l^2 / 12 (seed 002, Methods, after ref. 58). Default 0.6.
+  /// v in J_G = v m l^2 / 12 (Zelei et al. 2021, Methods, after ref. 58). Default 0.6.
   double inertia_shape_factor = 0.6;
   /// c in k_t = c m g h, the passive ankle stiffness relative to the gravity
-  /// stiffness (seed 002, Methods, ref. 59). Default 0.91. Must be in [0, 1)
+  /// stiffness (Zelei et al. 2021, Methods, ref. 59). Default 0.91. Must be in [0, 1)
   /// so that a > 0 as eq. (4) requires.
   double ankle_stiffness_ratio = 0.91;
   /// Gravitational acceleration g [m/s^2]. Default 9.81.
@@ -30,7 +30,7 @@ struct PendulumModelOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// A subject as Table 3 of seed 002 lists it, plus an optional measured COM
+/// A subject as Table 3 of Zelei et al. 2021 lists it, plus an optional measured COM
 /// height above the ankle joint.
 struct SubjectBody {
   double mass_kg = 0.0;

@@ -144,7 +144,7 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
           "t1 (the delayed signals theta(t - tau) of eq. 11)");
 
   RecoveryFit fit;
-  // Coarse sweep (seed 002: [0, 0.4] s, step 0.025 s).
+  // Coarse sweep (Zelei et al. 2021: [0, 0.4] s, step 0.025 s).
   FixedDelayFit best{};
   bool have_best = false;
   for (double tau : Grid(options.tau_min_s, options.tau_max_s, options.coarse_step_s)) {

@@ -1,5 +1,5 @@
 // Fit of the delayed-PD model eq. (3) to one push recovery theta(t)
-// (seed 002, Methods "Procedure" and "Parameter estimation"):
+// (Zelei et al. 2021, Methods "Procedure" and "Parameter estimation"):
 //  1. t1, t2, t3 and posture calibration (recovery_window.h);
 //  2. theta', theta'' by Savitzky-Golay (savitzky_golay.h);
 //  3. for each tau on the grid [tau_min, tau_max] step 0.025 s, the
@@ -26,7 +26,7 @@ namespace balance::recovery {
 
 /// Stage after the eq. (11) delay sweep.
 enum class RecoveryRefinement {
-  kNone,                ///< the grid sweep result (seed 002's procedure)
+  kNone,                ///< the grid sweep result (Zelei et al.'s procedure)
   kEquationErrorCeres,  ///< joint (p, d, tau) Ceres refinement of eq. (11)
   kOutputError,         ///< output-error fit of theta (output_error_fit.h)
 };
@@ -35,9 +35,9 @@ const char* ToString(RecoveryRefinement refinement);
 /// What the fit window starts with.
 enum class FitStartModel {
   /// eq. (3) holds from t1 on, with the measured history before t1: t1 at
-  /// the maximum excursion (seed 002) or at the end of a push.
+  /// the maximum excursion (Zelei et al. 2021) or at the end of a push.
   kFreeResponse,
-  /// t1 is the instant t0 a held force was released (seed 002's protocol):
+  /// t1 is the instant t0 a held force was released (the force-release protocol of Zelei et al. 2021):
   /// the controller acts on the pre-release reference posture until
   /// t0 + tau (output_error_fit.h, "Force-release model"), so the reaction
   /// at t0 + tau is inside the window and tau is sharply determined.
@@ -49,11 +49,11 @@ const char* ToString(FitStartModel model);
 
 struct RecoveryFitOptions {
   RecoveryWindowOptions window;            ///< t1, t_p, t2, t3, calibration
-  /// Default kFreeResponse (seed 002's fit from the maximum excursion).
+  /// Default kFreeResponse (Zelei et al.'s fit from the maximum excursion).
   FitStartModel start_model = FitStartModel::kFreeResponse;
   SavitzkyGolayOptions differentiator;     ///< theta', theta''
   /// Delay sweep [s]. Defaults: [0, 0.4] with coarse step 0.025 s and fine
-  /// step 0.005 s (seed 002).
+  /// step 0.005 s (Zelei et al. 2021).
   double tau_min_s = 0.0;
   double tau_max_s = 0.4;
   double coarse_step_s = 0.025;
@@ -68,7 +68,7 @@ struct RecoveryFitOptions {
   /// with the calibrated theta exactly as in the paper.
   bool fit_posture_offset = true;
   /// Refinement after the sweep. Default kOutputError: the only method that
-  /// meets issue 3's acceptance at 0.02 deg tilt noise (tau +-5 ms, p, d
+  /// meets the delayed-PD fit acceptance at 0.02 deg tilt noise (tau +-5 ms, p, d
   /// +-5 %; eq. 11 alone misses tau by up to ~100 ms, docs/recovery.md).
   /// kNone reproduces the paper's grid procedure exactly.
   RecoveryRefinement refinement_method = RecoveryRefinement::kOutputError;

@@ -1,5 +1,5 @@
 // Characteristic instants of a push recovery and posture calibration
-// (seed 002, Fig. 2c and Methods "Procedure"): t1 maximum excursion,
+// (Zelei et al. 2021, Fig. 2c and Methods "Procedure"): t1 maximum excursion,
 // t2 recovery to normal posture, t3 end of trial; fit window [t1, t1 + t_p];
 // normal posture calibrated so that mean(theta) over [t2, t3] is zero.
 #pragma once
@@ -12,7 +12,7 @@
 namespace balance::recovery {
 
 /// A tilt recording theta(t): time stamps strictly increasing and uniform
-/// (motion capture frames; seed 002 uses 120 Hz).
+/// (motion capture frames; Zelei et al. 2021 uses 120 Hz).
 struct RecoveryRecording {
   Eigen::VectorXd time_s;     ///< sample times [s]
   Eigen::VectorXd theta_rad;  ///< tilt angle [rad], e.g. from ComputeTiltAngle
@@ -20,7 +20,7 @@ struct RecoveryRecording {
 
 struct RecoveryWindowOptions {
   /// t1 [s], the start of the fit window. Empty (default): the sample of
-  /// maximum |theta - final posture| (seed 002), the final posture being the
+  /// maximum |theta - final posture| (Zelei et al. 2021), the final posture being the
   /// mean over the last `tail_duration_s`. When the end of the external
   /// perturbation is known (perturbation device, force sensor), giving it
   /// here fits from when eq. (3) holds again with the fast modes still in
@@ -29,7 +29,7 @@ struct RecoveryWindowOptions {
   /// (docs/recovery.md, "Window start"). It cannot be detected from theta
   /// alone (a smooth push leaves no mark in theta at its end).
   std::optional<double> max_excursion_time_s;
-  /// t_p [s]: fit window length after t1. Default 10 s (seed 002).
+  /// t_p [s]: fit window length after t1. Default 10 s (Zelei et al. 2021).
   double fit_duration_s = 10.0;
   /// t2 [s]. Empty (default): the first time after t1 from which theta stays
   /// within a band around the final posture until the end; the band half-width
@@ -46,7 +46,7 @@ struct RecoveryWindowOptions {
   double tail_duration_s = 2.0;
   /// Shortest accepted calibration window t3 - t2. Default 1 s.
   double min_calibration_duration_s = 1.0;
-  /// Subtract the calibration mean (seed 002). Default true; false uses theta
+  /// Subtract the calibration mean (Zelei et al. 2021). Default true; false uses theta
   /// as given (e.g. when already calibrated).
   bool calibrate = true;
   /// Largest accepted relative deviation of a time step from the mean step.

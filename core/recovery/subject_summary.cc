@@ -89,7 +89,7 @@ SubjectSummary SummarizeSubject(double a, const std::vector<TrialEstimate>& tria
   s.mean_p = s.p.both.mean;
   s.mean_d = s.d.both.mean;
 
-  // Chart landmarks at the mean delay of all trials (seed 002, Fig. 3).
+  // Chart landmarks at the mean delay of all trials (Zelei et al. 2021, Fig. 3).
   s.plant_at_mean_delay = delay::DelayedPdPlant{a, s.tau_s.both.mean};
   Require(s.plant_at_mean_delay.IsValid(&error), kFn,
           "plant at the mean delay: ", error);

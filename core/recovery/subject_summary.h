@@ -1,4 +1,4 @@
-// Per-subject summary of many recovery fits (seed 002: 10 PA + 10 AP trials
+// Per-subject summary of many recovery fits (Zelei et al. 2021: 10 PA + 10 AP trials
 // per subject): Table 1 statistics, the stability chart landmarks at the mean
 // delay, hypotheses H1-H3 (Table 2) and the PA-vs-AP Welch test.
 #pragma once
@@ -13,7 +13,7 @@
 
 namespace balance::recovery {
 
-/// Direction of the released force (seed 002, Fig. 2a-b).
+/// Direction of the released force (Zelei et al. 2021, Fig. 2a-b).
 enum class PerturbationDirection { kPosteroAnterior, kAnteroPosterior };
 /// "PA" or "AP".
 const char* ToString(PerturbationDirection direction);

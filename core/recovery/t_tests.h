@@ -1,4 +1,4 @@
-// Student t-tests of seed 002, Table 2 and "No difference between PA and AP":
+// Student t-tests of Zelei et al. 2021, Table 2 and "No difference between PA and AP":
 // MATLAB ttest(x, m) (one sample, two-sided) and ttest2(x, y, 'Vartype',
 // 'unequal') (Welch, Satterthwaite degrees of freedom). The t distribution
 // is Boost.Math's students_t (regularized incomplete beta), not hand-rolled.

@@ -1,11 +1,11 @@
-// Body tilt angle from sagittal-plane marker positions (seed 002, eqs. 9-10).
+// Body tilt angle from sagittal-plane marker positions (Zelei et al. 2021, eqs. 9-10).
 #pragma once
 
 #include <Eigen/Core>
 
 namespace balance::recovery {
 
-/// Marker columns of the position matrices, in the order of seed 002
+/// Marker columns of the position matrices, in the order of Zelei et al. 2021
 /// ("Data collection"): i = 0..4 for ankle, knee, hip, shoulder and head.
 enum MarkerColumn : int {
   kAnkle = 0,

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/common/check.h"
-#include "server/service/adapters.h"
+#include "server/service/method_table.h"
 #include "server/service/version.h"
 #include "storage/sha256.h"
 
@@ -123,15 +123,6 @@ class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
   size_t flushed_ = 0;
 };
 
-std::vector<MethodSpec> AllMethods() {
-  std::vector<MethodSpec> all;
-  for (auto group : {IdentificationMethods(), ControlMethods(), DelayMethods(),
-                     RecoveryMethods(), StrategyMethods()}) {
-    for (auto& m : group) all.push_back(std::move(m));
-  }
-  return all;
-}
-
 uint32_t DefaultConcurrency() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 2 : n;
@@ -177,25 +168,8 @@ BalanceService::BalanceService(
       }()),
       cache_(cache ? std::move(cache) : balance::storage::MakeDisabledCache()),
       cache_enabled_(cache_enabled),
-      methods_(AllMethods()),
       limiter_(limits_.max_concurrent, limits_.max_queued) {
-  // GetCapabilities is served by the service itself.
-  MethodSpec caps;
-  caps.name = "GetCapabilities";
-  caps.rest_path = "/v1/capabilities";
-  caps.rest_verb = "GET";
-  caps.core_module = "server";
-  caps.available = true;
-  caps.cacheable = false;
-  caps.request_prototype = &balance::v1::GetCapabilitiesRequest::default_instance();
-  caps.response_prototype = &balance::v1::Capabilities::default_instance();
-  caps.normalize = [](pb::Message*, const ServiceLimits&) { return Status::Ok(); };
-  caps.compute = [this](const pb::Message&, pb::Message* out, const CallContext&) {
-    out->CopyFrom(Capabilities());
-    return Status::Ok();
-  };
-  methods_.insert(methods_.begin(), std::move(caps));
-  methods_.push_back(LookupResultMethod());
+  methods_ = MethodTable(*this);
 }
 
 const MethodSpec* BalanceService::FindMethod(std::string_view name) const {
@@ -286,10 +260,8 @@ Status BalanceService::Call(const MethodSpec& method, pb::Message* request,
                             CallOutcome* outcome) {
   CallOutcome local;
   if (outcome == nullptr) outcome = &local;
-  if (!method.available) {
-    return Status(Code::kUnimplemented,
-                  method.name + " needs " + method.core_module +
-                      ", which is not part of this build");
+  if (method.kind != MethodSpec::Kind::kUnary) {
+    return Status(Code::kUnimplemented, method.name + " is a stream, not a unary call");
   }
   bool bypass = false;
   if (balance::v1::RequestOptions* options = MutableOptions(request)) {
@@ -407,26 +379,16 @@ balance::v1::Capabilities BalanceService::Capabilities() const {
     auto* info = caps.add_methods();
     info->set_name(m.name);
     info->set_rest_route(m.rest_verb + " " + m.rest_path);
-    info->set_available(m.available);
+    info->set_available(true);
     info->set_core_module(m.core_module);
+    if (m.describe) m.describe(&caps);
   }
-  auto* cohort = caps.add_methods();
-  cohort->set_name("ScoreCohort");
-  cohort->set_rest_route("POST /v1:scoreCohort");
-  cohort->set_available(true);
-  cohort->set_core_module("server (dispatches to the methods above)");
   auto* l = caps.mutable_limits();
   l->set_max_request_bytes(limits_.max_request_bytes);
   l->set_max_trials(limits_.max_trials);
   l->set_max_channels(limits_.max_channels);
   l->set_max_total_values(limits_.max_total_values);
   l->set_max_concurrent_requests(limits_.max_concurrent);
-  if (const MethodSpec* id = FindMethod("IdentifySystem"); id && id->available) {
-    caps.add_estimators(balance::v1::ESTIMATOR_CR);
-    caps.add_estimators(balance::v1::ESTIMATOR_CR_SINGLE_LAG);
-    caps.add_estimators(balance::v1::ESTIMATOR_OLS);
-    caps.add_estimators(balance::v1::ESTIMATOR_MVAR);
-  }
   const balance::storage::CacheStats stats = cache_->Stats();
   caps.set_cache_enabled(cache_enabled_ && !stats.degraded);
   caps.set_cache_status(cache_enabled_ ? stats.status : "disabled");

@@ -76,7 +76,9 @@ class BalanceService {
   balance::v1::Capabilities Capabilities() const;
   const ServiceLimits& limits() const { return limits_; }
   balance::storage::CacheStats CacheStats() const { return cache_->Stats(); }
+  balance::storage::ResultCache& cache() { return *cache_; }
   const ServiceCacheCounters& cache_counters() const { return counters_; }
+  ServiceCacheCounters& mutable_cache_counters() { return counters_; }
   bool cache_enabled() const { return cache_enabled_; }
   uint32_t running() const { return limiter_.running(); }
 
@@ -85,8 +87,6 @@ class BalanceService {
                        const google::protobuf::Message& normalized) const;
 
  private:
-  /// LookupResult (server/service/lookup_result.cc).
-  MethodSpec LookupResultMethod();
   Status Compute(const MethodSpec& method,
                  const google::protobuf::Message& request,
                  google::protobuf::Message* response, const CallContext& ctx);

@@ -4,18 +4,16 @@
 #include <cmath>
 
 #include "balance/v1/control.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/control_adapter.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_CONTROL
 #include "core/control/controller_gain.h"
 #include "core/control/discretization.h"
 #include "core/control/dip_model.h"
 #include "core/control/dip_simulator.h"
 #include "core/control/lqr.h"
 #include "core/control/scalar_simulator.h"
-#endif
 
 namespace balance::server {
 
@@ -105,7 +103,6 @@ Status NormalizeLqr(DesignLqrRequest* r, const ServiceLimits&) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_CONTROL
 namespace ctl = balance::control;
 
 ctl::DiscretizationMethod Method(balance::v1::Discretization d) {
@@ -165,7 +162,6 @@ Status ComputeLqr(const DesignLqrRequest& r, DesignLqrResponse* out,
   FromEigen(B, out->mutable_input_matrix());
   return Status::Ok();
 }
-#endif
 
 Status NormalizeSimulate(SimulateTrialsRequest* r, const ServiceLimits& limits) {
   Violations v;
@@ -208,7 +204,6 @@ Status NormalizeSimulate(SimulateTrialsRequest* r, const ServiceLimits& limits) 
   return v.ToStatus();
 }
 
-#if BID_HAVE_CONTROL
 void ToRecording(const std::vector<Eigen::MatrixXd>& trials, double dt,
                  const std::vector<const char*>& names,
                  const std::vector<const char*>& units, balance::v1::Recording* out) {
@@ -269,28 +264,19 @@ Status ComputeSimulate(const SimulateTrialsRequest& r, SimulateTrialsResponse* o
   FromEigen(d.A - d.B * K, out->mutable_true_closed_loop());
   return Status::Ok();
 }
-#endif
 
 }  // namespace
 
-std::vector<MethodSpec> ControlMethods() {
-  std::vector<MethodSpec> out;
-#if BID_HAVE_CONTROL
-  out.push_back(MakeMethod<DesignLqrRequest, DesignLqrResponse>(
-      "DesignLqr", "/v1:designLqr", "core/control", true, "state_matrix",
-      &NormalizeLqr, &ComputeLqr));
-  out.push_back(MakeMethod<SimulateTrialsRequest, SimulateTrialsResponse>(
-      "SimulateTrials", "/v1:simulateTrials", "core/control", true, "model",
-      &NormalizeSimulate, &ComputeSimulate));
-#else
-  (void)&NormalizeLqr;
-  (void)&NormalizeSimulate;
-  out.push_back(UnavailableMethod<DesignLqrRequest, DesignLqrResponse>(
-      "DesignLqr", "/v1:designLqr", "core/control"));
-  out.push_back(UnavailableMethod<SimulateTrialsRequest, SimulateTrialsResponse>(
-      "SimulateTrials", "/v1:simulateTrials", "core/control"));
-#endif
-  return out;
+MethodSpec DesignLqrMethod() {
+  return MakeMethod<DesignLqrRequest, DesignLqrResponse>(
+      "DesignLqr", "core/control", "state_matrix",
+      &NormalizeLqr, &ComputeLqr);
+}
+
+MethodSpec SimulateTrialsMethod() {
+  return MakeMethod<SimulateTrialsRequest, SimulateTrialsResponse>(
+      "SimulateTrials", "core/control", "model",
+      &NormalizeSimulate, &ComputeSimulate);
 }
 
 }  // namespace balance::server

@@ -8,11 +8,10 @@
 #include <cstdio>
 
 #include "balance/v1/delay.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/delay_adapter.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_DELAY
 #include "core/delay/decay_rate_grid.h"
 #include "core/delay/fastest_decay.h"
 #include "core/delay/plant.h"
@@ -20,7 +19,6 @@
 #include "core/delay/sensitivity.h"
 #include "core/delay/separation_line.h"
 #include "core/delay/stability_boundary.h"
-#endif
 
 namespace balance::server {
 
@@ -83,7 +81,6 @@ Status Normalize(AnalyzeDelayStabilityRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_DELAY
 namespace dl = balance::delay;
 
 void ToProto(const dl::Polyline& line, balance::v1::Polyline* out) {
@@ -174,14 +171,6 @@ Status Compute(const AnalyzeDelayStabilityRequest& r, AnalyzeDelayStabilityRespo
   if (r.include_svg()) out->set_svg(RenderStabilityChartSvg(r, *out));
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const AnalyzeDelayStabilityRequest&, AnalyzeDelayStabilityResponse*,
-               const CallContext&) {
-  return Status(Code::kUnimplemented, "core/delay not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 }  // namespace
 
@@ -245,12 +234,10 @@ std::string RenderStabilityChartSvg(const AnalyzeDelayStabilityRequest& request,
   return svg;
 }
 
-std::vector<MethodSpec> DelayMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<AnalyzeDelayStabilityRequest, AnalyzeDelayStabilityResponse>(
-      "AnalyzeDelayStability", "/v1:analyzeDelayStability", "core/delay", kAvailable,
-      "a_per_s2", &Normalize, &Compute));
-  return out;
+MethodSpec AnalyzeDelayStabilityMethod() {
+  return MakeMethod<AnalyzeDelayStabilityRequest, AnalyzeDelayStabilityResponse>(
+      "AnalyzeDelayStability", "core/delay",
+      "a_per_s2", &Normalize, &Compute);
 }
 
 }  // namespace balance::server

@@ -1,23 +1,22 @@
 // IdentifySystem -> core/identification (CR(m) eq. 9, CR at lag k eq. 8,
 // OLS eq. 21). Validation with field paths happens here, before the core
 // re-checks everything itself.
+#include <algorithm>
+#include <iterator>
+
 #include <Eigen/LU>
 
 #include "balance/v1/identification.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/validation.h"
 
 #include "server/service/control_adapter.h"
 
-#if BID_HAVE_IDENTIFICATION
 #include "core/identification/estimators.h"
 #include "core/identification/floquet.h"
 #include "core/identification/mvar.h"
-#endif
-#if BID_HAVE_CONTROL
 #include "core/control/controller_gain.h"
 #include "core/control/dip_model.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -27,6 +26,11 @@ using balance::v1::IdentifySystemResponse;
 
 constexpr uint32_t kDefaultLags = 10;  // the paper's m = 10
 constexpr uint32_t kMaxLags = 200;
+
+// The estimators Compute implements (GetCapabilities lists these).
+constexpr balance::v1::Estimator kEstimators[] = {
+    balance::v1::ESTIMATOR_CR, balance::v1::ESTIMATOR_CR_SINGLE_LAG,
+    balance::v1::ESTIMATOR_OLS, balance::v1::ESTIMATOR_MVAR};
 
 bool IsIdentity(const balance::v1::Matrix& m) {
   if (m.rows() != m.cols()) return false;
@@ -43,8 +47,9 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
   if (r->estimator() == balance::v1::ESTIMATOR_UNSPECIFIED) {
     r->set_estimator(balance::v1::ESTIMATOR_CR);
   }
-  if (!balance::v1::Estimator_IsValid(r->estimator())) {
-    v.Add("estimator", "unknown enum value");
+  if (std::find(std::begin(kEstimators), std::end(kEstimators), r->estimator()) ==
+      std::end(kEstimators)) {
+    v.Add("estimator", "unknown enum value or not offered by this server");
     return v.ToStatus();
   }
   // Lags the estimator needs, so "too few samples for m" names the trial.
@@ -104,7 +109,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     }
   }
   if (r->has_plant()) {
-#if BID_HAVE_CONTROL
     if (nz != 4) v.Add("recording.channel_count", "must be 4 ([q1, q2, dq1, dq2]) when plant is set");
     if (r->estimator() == balance::v1::ESTIMATOR_MVAR) {
       v.Add("plant", "controller gains need a first-order estimator (CR or OLS), not MVAR");
@@ -115,11 +119,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     } else if (r->plant().discretization() == balance::v1::DISCRETIZATION_UNSPECIFIED) {
       r->mutable_plant()->set_discretization(balance::v1::DISCRETIZATION_SEMI_IMPLICIT_EULER);
     }
-#else
-    return Status(Code::kUnimplemented,
-                  "plant: controller gains (eq. 13) need core/control, not in this build",
-                  {FieldViolation{"plant", "controller gains not available"}});
-#endif
   }
   if (r->poincare_sections() && r->estimator() != balance::v1::ESTIMATOR_CR) {
     v.Add("poincare_sections", "the Floquet multiplier (App. 5) uses ESTIMATOR_CR");
@@ -130,7 +129,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_IDENTIFICATION
 namespace id = balance::identification;
 
 void FillDiagnostics(const id::EstimateDiagnostics& diag, IdentifySystemResponse* out) {
@@ -210,7 +208,6 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
     FromEigen(e.standard_errors, out->mutable_closed_loop_standard_error());
   }
   FillDiagnostics(e.diagnostics, out);
-#if BID_HAVE_CONTROL
   if (r.has_plant()) {
     namespace ctl = balance::control;
     const auto& pp = r.plant().double_pendulum();
@@ -237,26 +234,18 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
                 out->mutable_controller_gain_standard_error());
     }
   }
-#endif
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const IdentifySystemRequest&, IdentifySystemResponse*,
-               const CallContext&) {
-  return Status(Code::kUnimplemented, "core/identification not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 }  // namespace
 
-std::vector<MethodSpec> IdentificationMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<IdentifySystemRequest, IdentifySystemResponse>(
-      "IdentifySystem", "/v1:identifySystem", "core/identification",
-      kAvailable, "recording", &Normalize, &Compute));
-  return out;
+MethodSpec IdentifySystemMethod() {
+  MethodSpec m = MakeMethod<IdentifySystemRequest, IdentifySystemResponse>(
+      "IdentifySystem", "core/identification", "recording", &Normalize, &Compute);
+  m.describe = [](balance::v1::Capabilities* caps) {
+    for (balance::v1::Estimator e : kEstimators) caps->add_estimators(e);
+  };
+  return m;
 }
 
 }  // namespace balance::server

@@ -35,20 +35,20 @@ bool IsLowerHexKey(const std::string& key) {
 
 }  // namespace
 
-MethodSpec BalanceService::LookupResultMethod() {
+MethodSpec LookupResultMethod(BalanceService& service) {
+  BalanceService* self = &service;
   MethodSpec spec;
   spec.name = "LookupResult";
-  spec.rest_path = "/v1:lookupResult";
+  spec.rest_path = CustomMethodPath(spec.name);
   spec.core_module = "server (the result cache)";
-  spec.available = true;
   spec.cacheable = false;
   spec.primary_field = "cache_key";
   spec.request_prototype = &LookupResultRequest::default_instance();
   spec.response_prototype = &CohortResult::default_instance();
-  spec.normalize = [this](pb::Message* message, const ServiceLimits&) {
+  spec.normalize = [self](pb::Message* message, const ServiceLimits&) {
     const auto& r = static_cast<const LookupResultRequest&>(*message);
     Violations v;
-    const MethodSpec* method = FindMethod(r.method());
+    const MethodSpec* method = self->FindMethod(r.method());
     if (method == nullptr || !method->cacheable || ResultField(*method) == nullptr) {
       v.Add("method", "must name a method whose results are cached, e.g. IdentifySystem");
     }
@@ -57,16 +57,16 @@ MethodSpec BalanceService::LookupResultMethod() {
     }
     return v.ToStatus();
   };
-  spec.compute = [this](const pb::Message& message, pb::Message* out, const CallContext&) {
+  spec.compute = [self](const pb::Message& message, pb::Message* out, const CallContext&) {
     const auto& r = static_cast<const LookupResultRequest&>(message);
-    if (!cache_enabled_) {
+    if (!self->cache_enabled()) {
       return Status(Code::kFailedPrecondition,
                     "the result cache is disabled on this server (--no-cache)");
     }
-    const MethodSpec& method = *FindMethod(r.method());
+    const MethodSpec& method = *self->FindMethod(r.method());
     const pb::FieldDescriptor* field = ResultField(method);
     pb::Message* response = out->GetReflection()->MutableMessage(out, field);
-    const std::optional<std::string> bytes = cache_->Get(r.cache_key());
+    const std::optional<std::string> bytes = self->cache().Get(r.cache_key());
     if (!bytes || !DecodeCachedResponse(method.name, *bytes, response)) {
       out->Clear();
       return Status(Code::kNotFound,
@@ -75,7 +75,7 @@ MethodSpec BalanceService::LookupResultMethod() {
                         "expired, or from another algorithm version)",
                     {FieldViolation{"cache_key", "not in the cache"}});
     }
-    counters_.hits++;
+    self->mutable_cache_counters().hits++;
     if (balance::v1::ResponseMetadata* md = MutableResponseMetadata(response)) {
       md->set_cache(balance::v1::CACHE_STATUS_HIT);
       md->set_cache_key(r.cache_key());

@@ -5,15 +5,13 @@
 
 #include "balance/v1/delay.pb.h"
 #include "core/common/check.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_RECOVERY
 #include "core/recovery/pendulum_model.h"
 #include "core/recovery/recovery_fit.h"
 #include "core/recovery/subject_summary.h"
 #include "core/recovery/tilt_angle.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -130,7 +128,6 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_RECOVERY
 namespace rc = balance::recovery;
 
 void Stats(const rc::DirectionalStats& s, balance::v1::Statistics* out) {
@@ -254,22 +251,13 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
   if (s.pa_vs_ap_d) sum->set_pa_ap_p_value_d(s.pa_vs_ap_d->p_value);
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const FitDelayedPdRequest&, FitDelayedPdResponse*, const CallContext&) {
-  return Status(Code::kUnimplemented, "core/recovery not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 }  // namespace
 
-std::vector<MethodSpec> RecoveryMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<FitDelayedPdRequest, FitDelayedPdResponse>(
-      "FitDelayedPd", "/v1:fitDelayedPd", "core/recovery + core/delay", kAvailable,
-      "trials", &Normalize, &Compute));
-  return out;
+MethodSpec FitDelayedPdMethod() {
+  return MakeMethod<FitDelayedPdRequest, FitDelayedPdResponse>(
+      "FitDelayedPd", "core/recovery + core/delay",
+      "trials", &Normalize, &Compute);
 }
 
 }  // namespace balance::server

@@ -1,6 +1,6 @@
 #include "server/service/status.h"
 
-#include <google/protobuf/util/json_util.h>
+#include <nlohmann/json.hpp>
 
 #include "google/rpc/error_details.pb.h"
 
@@ -74,57 +74,25 @@ google::rpc::Status Status::ToProto() const {
   return out;
 }
 
-namespace {
-
-// Minimal JSON string escaping (RFC 8259) for messages we build ourselves.
-void AppendJsonString(std::string* out, const std::string& s) {
-  out->push_back('"');
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out->append("\\\""); break;
-      case '\\': out->append("\\\\"); break;
-      case '\n': out->append("\\n"); break;
-      case '\r': out->append("\\r"); break;
-      case '\t': out->append("\\t"); break;
-      default:
-        if (c < 0x20) {
-          static const char* hex = "0123456789abcdef";
-          out->append("\\u00");
-          out->push_back(hex[c >> 4]);
-          out->push_back(hex[c & 15]);
-        } else {
-          out->push_back(static_cast<char>(c));
-        }
-    }
-  }
-  out->push_back('"');
-}
-
-}  // namespace
-
-std::string Status::ToHttpJson() const {
-  std::string out = "{\"error\":{\"code\":";
-  out += std::to_string(HttpStatusFor(code_));
-  out += ",\"message\":";
-  AppendJsonString(&out, message_);
-  out += ",\"status\":\"";
-  out += ToString(code_);
-  out += "\",\"details\":[";
+std::string Status::ToHttpJson(int http_status) const {
+  nlohmann::ordered_json details = nlohmann::ordered_json::array();
   if (!violations_.empty()) {
-    out += "{\"@type\":\"type.googleapis.com/google.rpc.BadRequest\","
-           "\"fieldViolations\":[";
-    for (size_t i = 0; i < violations_.size(); ++i) {
-      if (i) out += ',';
-      out += "{\"field\":";
-      AppendJsonString(&out, violations_[i].field);
-      out += ",\"description\":";
-      AppendJsonString(&out, violations_[i].description);
-      out += '}';
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const FieldViolation& v : violations_) {
+      list.push_back({{"field", v.field}, {"description", v.description}});
     }
-    out += "]}";
+    details.push_back({{"@type", "type.googleapis.com/google.rpc.BadRequest"},
+                       {"fieldViolations", std::move(list)}});
   }
-  out += "]}}";
-  return out;
+  const nlohmann::ordered_json body = {
+      {"error",
+       {{"code", http_status > 0 ? http_status : HttpStatusFor(code_)},
+        {"message", message_},
+        {"status", ToString(code_)},
+        {"details", std::move(details)}}}};
+  // Invalid UTF-8 (a client's bytes echoed in a message) is replaced, never
+  // thrown on.
+  return body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace balance::server

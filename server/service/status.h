@@ -70,7 +70,9 @@ class Status {
   /// {"error":{"code":400,"message":..,"status":"INVALID_ARGUMENT",
   ///  "details":[{"@type":"type.googleapis.com/google.rpc.BadRequest",
   ///  "fieldViolations":[{"field":..,"description":..}]}]}}
-  std::string ToHttpJson() const;
+  /// `http_status` is the status line's code, repeated in the body so the
+  /// two always agree (0 = HttpStatusFor(code())).
+  std::string ToHttpJson(int http_status = 0) const;
 
  private:
   Code code_ = Code::kOk;

@@ -13,10 +13,9 @@
 #include <Eigen/SVD>
 
 #include "balance/v1/strategy.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_STRATEGY
 #include "core/common/check.h"
 #include "core/strategy/delay_margin.h"
 #include "core/strategy/estimator.h"
@@ -25,7 +24,6 @@
 #include "core/strategy/objectives.h"
 #include "core/strategy/response.h"
 #include "core/strategy/strategy_space.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -224,7 +222,6 @@ Status Normalize(AnalyzeStrategiesRequest* r, const ServiceLimits&) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_STRATEGY
 namespace st = balance::strategy;
 
 // Runs f; a core InvalidInput becomes INVALID_ARGUMENT on `field` (the
@@ -374,23 +371,13 @@ Status Compute(const AnalyzeStrategiesRequest& r, AnalyzeStrategiesResponse* out
   if (r.has_estimator()) return ComputeEstimator(r.estimator(), space, out->mutable_estimator());
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const AnalyzeStrategiesRequest&, AnalyzeStrategiesResponse*, const CallContext&) {
-  return Status(Code::kUnimplemented, "core/strategy not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 }  // namespace
 
-std::vector<MethodSpec> StrategyMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<AnalyzeStrategiesRequest, AnalyzeStrategiesResponse>(
-      "AnalyzeStrategies", "/v1:analyzeStrategies", "core/strategy", kAvailable, "mu",
-      &Normalize, &Compute));
-  for (auto& m : StrategyFitMethods()) out.push_back(std::move(m));
-  return out;
+MethodSpec AnalyzeStrategiesMethod() {
+  return MakeMethod<AnalyzeStrategiesRequest, AnalyzeStrategiesResponse>(
+      "AnalyzeStrategies", "core/strategy", "mu",
+      &Normalize, &Compute);
 }
 
 }  // namespace balance::server

@@ -7,14 +7,12 @@
 #include <string>
 
 #include "balance/v1/strategy.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_STRATEGY
 #include "core/strategy/fit.h"
 #include "core/strategy/gains.h"
 #include "core/strategy/strategy_space.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -93,7 +91,6 @@ Status Normalize(FitStrategyObjectivesRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_STRATEGY
 namespace st = balance::strategy;
 
 Status Compute(const FitStrategyObjectivesRequest& r, FitStrategyObjectivesResponse* out,
@@ -131,23 +128,13 @@ Status Compute(const FitStrategyObjectivesRequest& r, FitStrategyObjectivesRespo
   }
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const FitStrategyObjectivesRequest&, FitStrategyObjectivesResponse*,
-               const CallContext&) {
-  return Status(Code::kUnimplemented, "core/strategy not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 }  // namespace
 
-std::vector<MethodSpec> StrategyFitMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<FitStrategyObjectivesRequest, FitStrategyObjectivesResponse>(
-      "FitStrategyObjectives", "/v1:fitStrategyObjectives", "core/strategy", kAvailable,
-      "recording", &Normalize, &Compute));
-  return out;
+MethodSpec FitStrategyObjectivesMethod() {
+  return MakeMethod<FitStrategyObjectivesRequest, FitStrategyObjectivesResponse>(
+      "FitStrategyObjectives", "core/strategy",
+      "recording", &Normalize, &Compute);
 }
 
 }  // namespace balance::server

@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <deque>
 #include <thread>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/resource_quota.h>
+#include <grpcpp/support/proto_buffer_reader.h>
 
 #include "balance/v1/balance.grpc.pb.h"
 
@@ -18,6 +20,7 @@ namespace balance::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+namespace pb = google::protobuf;
 
 std::string Metadata(const grpc::ServerContext* ctx, const char* key) {
   const auto& md = ctx->client_metadata();
@@ -43,91 +46,65 @@ bool ReadFile(const std::string& path, std::string* out) {
 
 }  // namespace
 
-class GrpcTransport::Impl final : public balance::v1::BalanceService::Service {
+// balance.v1.BalanceService served from the method table: one handler per
+// rpc of the proto service, each parsing the raw request into the entry's
+// message type, so no method is written twice and a method in the proto
+// without a table entry (or with other message types) stops the server
+// from starting. Registered under the proto service's name, so reflection
+// and health see the usual service.
+class GrpcTransport::Impl final : public grpc::Service {
  public:
   explicit Impl(TransportContext* ctx) : ctx_(ctx) {}
 
-  grpc::Status GetCapabilities(grpc::ServerContext* c,
-                               const balance::v1::GetCapabilitiesRequest* req,
-                               balance::v1::Capabilities* resp) override {
-    return Unary("GetCapabilities", c, req, resp);
-  }
-  grpc::Status IdentifySystem(grpc::ServerContext* c,
-                              const balance::v1::IdentifySystemRequest* req,
-                              balance::v1::IdentifySystemResponse* resp) override {
-    return Unary("IdentifySystem", c, req, resp);
-  }
-  grpc::Status DesignLqr(grpc::ServerContext* c,
-                         const balance::v1::DesignLqrRequest* req,
-                         balance::v1::DesignLqrResponse* resp) override {
-    return Unary("DesignLqr", c, req, resp);
-  }
-  grpc::Status SimulateTrials(grpc::ServerContext* c,
-                              const balance::v1::SimulateTrialsRequest* req,
-                              balance::v1::SimulateTrialsResponse* resp) override {
-    return Unary("SimulateTrials", c, req, resp);
-  }
-  grpc::Status FitDelayedPd(grpc::ServerContext* c,
-                            const balance::v1::FitDelayedPdRequest* req,
-                            balance::v1::FitDelayedPdResponse* resp) override {
-    return Unary("FitDelayedPd", c, req, resp);
-  }
-  grpc::Status AnalyzeDelayStability(
-      grpc::ServerContext* c,
-      const balance::v1::AnalyzeDelayStabilityRequest* req,
-      balance::v1::AnalyzeDelayStabilityResponse* resp) override {
-    return Unary("AnalyzeDelayStability", c, req, resp);
-  }
-  grpc::Status AnalyzeStrategies(
-      grpc::ServerContext* c, const balance::v1::AnalyzeStrategiesRequest* req,
-      balance::v1::AnalyzeStrategiesResponse* resp) override {
-    return Unary("AnalyzeStrategies", c, req, resp);
-  }
-  grpc::Status FitStrategyObjectives(
-      grpc::ServerContext* c, const balance::v1::FitStrategyObjectivesRequest* req,
-      balance::v1::FitStrategyObjectivesResponse* resp) override {
-    return Unary("FitStrategyObjectives", c, req, resp);
-  }
-
-  grpc::Status LookupResult(grpc::ServerContext* c,
-                            const balance::v1::LookupResultRequest* req,
-                            balance::v1::CohortResult* resp) override {
-    return Unary("LookupResult", c, req, resp);
-  }
-
-  grpc::Status ScoreCohort(
-      grpc::ServerContext* c,
-      grpc::ServerReaderWriter<balance::v1::CohortResult,
-                               balance::v1::CohortRequest>* stream) override {
-    const auto start = Clock::now();
-    ctx_->metrics->BeginRequest();
-    const std::string rid = MakeRequestId(Metadata(c, "x-request-id"));
-    c->AddInitialMetadata("x-request-id", rid);
-    Status s;
-    size_t in = 0, out = 0;
-    if (!Authorized(c)) {
-      s = Status(Code::kUnauthenticated, "missing or invalid bearer token");
-    } else {
-      CallContext call{[c] { return c->IsCancelled(); }, rid};
-      balance::v1::CohortRequest request;
-      while (stream->Read(&request)) {
-        if (c->IsCancelled()) {
-          s = Status(Code::kCancelled, "call cancelled or deadline exceeded");
-          break;
-        }
-        in += request.ByteSizeLong();
-        balance::v1::CohortResult result;
-        ctx_->service->ScoreCohortItem(&request, &result, call);
-        out += result.ByteSizeLong();
-        if (!stream->Write(result)) break;
-        request.Clear();
+  /// Adds one handler per rpc; false with a message when the table and
+  /// the proto service disagree.
+  bool RegisterTable(std::string* error) {
+    const pb::ServiceDescriptor* service = ProtoService();
+    for (int i = 0; i < service->method_count(); ++i) {
+      const pb::MethodDescriptor* rpc = service->method(i);
+      const MethodSpec* m = ctx_->service->FindMethod(rpc->name());
+      if (m == nullptr || m->request_prototype->GetDescriptor() != rpc->input_type() ||
+          m->response_prototype->GetDescriptor() != rpc->output_type()) {
+        *error = "method table has no entry matching rpc " + rpc->full_name();
+        return false;
+      }
+      const bool stream = m->kind == MethodSpec::Kind::kItemStream;
+      if (stream != (rpc->client_streaming() && rpc->server_streaming())) {
+        *error = "method table kind of " + rpc->name() + " differs from the proto";
+        return false;
+      }
+      paths_.push_back("/" + service->full_name() + "/" + rpc->name());
+      if (stream) {
+        AddMethod(new grpc::internal::RpcServiceMethod(
+            paths_.back().c_str(), grpc::internal::RpcMethod::BIDI_STREAMING,
+            new grpc::internal::BidiStreamingHandler<Impl, grpc::ByteBuffer, grpc::ByteBuffer>(
+                [m](Impl* self, grpc::ServerContext* c,
+                    grpc::ServerReaderWriter<grpc::ByteBuffer, grpc::ByteBuffer>* s) {
+                  return self->Stream(*m, c, s);
+                },
+                this)));
+      } else {
+        AddMethod(new grpc::internal::RpcServiceMethod(
+            paths_.back().c_str(), grpc::internal::RpcMethod::NORMAL_RPC,
+            new grpc::internal::RpcMethodHandler<Impl, grpc::ByteBuffer, grpc::ByteBuffer>(
+                [m](Impl* self, grpc::ServerContext* c, const grpc::ByteBuffer* in,
+                    grpc::ByteBuffer* out) { return self->Unary(*m, c, in, out); },
+                this)));
       }
     }
-    Finish("ScoreCohort", s, start, in, out, "", rid);
-    return ToGrpc(s);
+    if (static_cast<size_t>(service->method_count()) != ctx_->service->methods().size()) {
+      *error = "method table has entries that are not rpcs of " + service->full_name();
+      return false;
+    }
+    return true;
   }
 
  private:
+  static const pb::ServiceDescriptor* ProtoService() {
+    return balance::v1::Capabilities::descriptor()->file()->FindServiceByName(
+        "BalanceService");
+  }
+
   bool Authorized(const grpc::ServerContext* c) const {
     return ctx_->auth.Check(Metadata(c, "authorization"));
   }
@@ -143,34 +120,92 @@ class GrpcTransport::Impl final : public balance::v1::BalanceService::Service {
                             ToString(s.code()), seconds, in, out, cache, rid);
   }
 
-  template <class Req, class Resp>
-  grpc::Status Unary(const char* name, grpc::ServerContext* c, const Req* req,
-                     Resp* resp) {
+  grpc::Status Unary(const MethodSpec& m, grpc::ServerContext* c,
+                     const grpc::ByteBuffer* in, grpc::ByteBuffer* out) {
     const auto start = Clock::now();
     ctx_->metrics->BeginRequest();
     const std::string rid = MakeRequestId(Metadata(c, "x-request-id"));
     c->AddInitialMetadata("x-request-id", rid);
-    const size_t in = req->ByteSizeLong();
+    const size_t in_bytes = in->Length();
     Status s;
     CallOutcome outcome;
+    size_t out_bytes = 0;
     if (!Authorized(c)) {
       s = Status(Code::kUnauthenticated, "missing or invalid bearer token");
-    } else if (const MethodSpec* m = ctx_->service->FindMethod(name)) {
-      CallContext call{[c] { return c->IsCancelled(); }, rid};
-      // The request object belongs to this call (it is not a const object),
-      // so normalizing it in place avoids copying megabytes of samples.
-      s = ctx_->service->Call(*m, const_cast<Req*>(req), resp, call, &outcome);
     } else {
-      s = Status(Code::kUnimplemented, std::string(name) + " is not served");
+      std::unique_ptr<pb::Message> request(m.request_prototype->New());
+      std::unique_ptr<pb::Message> response(m.response_prototype->New());
+      if (!Parse(*in, request.get())) {
+        s = NotParsed(*request);
+      } else {
+        CallContext call{[c] { return c->IsCancelled(); }, rid};
+        s = ctx_->service->Call(m, request.get(), response.get(), call, &outcome);
+      }
+      if (s.ok()) {
+        bool own = false;
+        grpc::SerializationTraits<pb::Message>::Serialize(*response, out, &own);
+        out_bytes = out->Length();
+      }
     }
     const char* cache = CacheHeader(outcome.cache);
     if (*cache) c->AddInitialMetadata("x-cache", cache);
-    const size_t out = s.ok() ? resp->ByteSizeLong() : 0;
-    Finish(name, s, start, in, out, cache, rid);
+    Finish(m.name, s, start, in_bytes, out_bytes, cache, rid);
     return ToGrpc(s);
   }
 
+  grpc::Status Stream(const MethodSpec& m, grpc::ServerContext* c,
+                      grpc::ServerReaderWriter<grpc::ByteBuffer, grpc::ByteBuffer>* stream) {
+    const auto start = Clock::now();
+    ctx_->metrics->BeginRequest();
+    const std::string rid = MakeRequestId(Metadata(c, "x-request-id"));
+    c->AddInitialMetadata("x-request-id", rid);
+    Status s;
+    size_t in = 0, out = 0;
+    if (!Authorized(c)) {
+      s = Status(Code::kUnauthenticated, "missing or invalid bearer token");
+    } else {
+      CallContext call{[c] { return c->IsCancelled(); }, rid};
+      grpc::ByteBuffer item_bytes;
+      std::unique_ptr<pb::Message> item(m.request_prototype->New());
+      std::unique_ptr<pb::Message> result(m.response_prototype->New());
+      while (stream->Read(&item_bytes)) {
+        if (c->IsCancelled()) {
+          s = Status(Code::kCancelled, "call cancelled or deadline exceeded");
+          break;
+        }
+        in += item_bytes.Length();
+        item->Clear();
+        result->Clear();
+        if (!Parse(item_bytes, item.get())) {
+          s = NotParsed(*item);  // the stream is out of step: end it
+          break;
+        }
+        m.answer_item(item.get(), result.get(), call);
+        grpc::ByteBuffer result_bytes;
+        bool own = false;
+        grpc::SerializationTraits<pb::Message>::Serialize(*result, &result_bytes, &own);
+        out += result_bytes.Length();
+        if (!stream->Write(result_bytes)) break;
+      }
+    }
+    Finish(m.name, s, start, in, out, "", rid);
+    return ToGrpc(s);
+  }
+
+  static bool Parse(const grpc::ByteBuffer& bytes, pb::Message* message) {
+    grpc::ByteBuffer copy(bytes);  // shares the slices; the reader consumes
+    grpc::ProtoBufferReader reader(&copy);
+    return message->ParseFromZeroCopyStream(&reader);
+  }
+
+  static Status NotParsed(const pb::Message& message) {
+    return Status(Code::kInvalidArgument,
+                  "request is not a serialized " + message.GetDescriptor()->full_name(),
+                  {FieldViolation{"request", "must be a valid binary protobuf"}});
+  }
+
   TransportContext* ctx_;
+  std::deque<std::string> paths_;  // RpcServiceMethod keeps the char pointer
 };
 
 GrpcTransport::GrpcTransport(TransportContext* ctx)
@@ -201,6 +236,7 @@ bool GrpcTransport::Start(const GrpcOptions& options, std::string* error) {
   } else {
     creds = grpc::InsecureServerCredentials();
   }
+  if (!impl_->RegisterTable(error)) return false;
   builder.AddListeningPort(options.address, creds, &port_);
   builder.RegisterService(impl_.get());
   const auto& limits = ctx_->service->limits();

@@ -112,10 +112,16 @@ std::string BuildOpenApiJson(const BalanceService& service) {
     todo.push_back(resp);
     json op;
     op["operationId"] = m.name;
-    op["summary"] = m.name + " (" + m.core_module + ")" +
-                    (m.available ? "" : " — not available in this build (501)");
+    op["summary"] = m.name + " (" + m.core_module + ")";
     op["security"] = json::array({json::object({{"bearer", json::array()}})});
-    if (m.rest_verb == "POST") {
+    if (m.kind == MethodSpec::Kind::kItemStream) {
+      op["summary"] = "NDJSON: one " + req->full_name() + " per line in, one " +
+                      resp->full_name() + " per line out, in order, streamed";
+      op["requestBody"] = {
+          {"required", true},
+          {"content", {{"application/x-ndjson", {{"schema", {{"type", "string"}}}}}}}};
+      op["responses"]["200"] = {{"description", "NDJSON of " + resp->full_name()}};
+    } else if (m.rest_verb == "POST") {
       op["requestBody"] = {
           {"required", true},
           {"content",
@@ -123,7 +129,7 @@ std::string BuildOpenApiJson(const BalanceService& service) {
             {"application/x-protobuf",
              {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
     }
-    op["responses"]["200"] = {
+    if (!op["responses"].contains("200")) op["responses"]["200"] = {
         {"description", "OK (header X-Cache: HIT|MISS|BYPASS|UNAVAILABLE)"},
         {"content", {{"application/json", {{"schema", {{"$ref", Ref(resp)}}}}}}}};
     for (const char* code : {"400", "401", "413", "415", "429", "500", "501"}) {
@@ -135,11 +141,6 @@ std::string BuildOpenApiJson(const BalanceService& service) {
     for (auto& c : verb) c = static_cast<char>(std::tolower(c));
     paths[m.rest_path][verb] = op;
   }
-  paths["/v1:scoreCohort"]["post"] = {
-      {"operationId", "ScoreCohort"},
-      {"summary", "NDJSON: one balance.v1.CohortRequest per line in, one balance.v1.CohortResult per line out"},
-      {"requestBody", {{"required", true}, {"content", {{"application/x-ndjson", {{"schema", {{"type", "string"}}}}}}}}},
-      {"responses", {{"200", {{"description", "NDJSON of balance.v1.CohortResult"}}}}}};
   for (const char* p : {"/healthz", "/readyz"}) {
     paths[p]["get"] = {{"summary", std::string(p) == "/healthz" ? "Liveness" : "Readiness (503 while draining)"},
                        {"responses", {{"200", {{"description", "{\"status\":\"SERVING\"}"}}},

@@ -26,7 +26,7 @@ struct RequestState {
 };
 thread_local RequestState t_state;
 
-enum class BodyFormat { kJson, kProtobuf, kUnsupported };
+enum class BodyFormat { kJson, kProtobuf, kCsv, kUnsupported };
 
 std::string MediaType(const std::string& header) {
   std::string t = header.substr(0, header.find(';'));
@@ -44,6 +44,7 @@ BodyFormat RequestFormat(const httplib::Request& req) {
   if (t == "application/x-protobuf" || t == "application/protobuf") {
     return BodyFormat::kProtobuf;
   }
+  if (t == "text/csv" || t == "text/tab-separated-values") return BodyFormat::kCsv;
   return BodyFormat::kUnsupported;
 }
 
@@ -53,10 +54,175 @@ bool WantsProtobuf(const httplib::Request& req) {
          accept.find("application/protobuf") != std::string::npos;
 }
 
-void SendError(const Status& s, httplib::Response& res) {
+// The status line and the body's "code" are the same number: the code's
+// HTTP mapping unless the transport itself decided (413, 415, 404).
+void SendError(const Status& s, httplib::Response& res, int http_status = 0) {
   t_state.code = ToString(s.code());
-  res.status = HttpStatusFor(s.code());
-  res.set_content(s.ToHttpJson(), "application/json");
+  res.status = http_status > 0 ? http_status : HttpStatusFor(s.code());
+  res.set_content(s.ToHttpJson(res.status), "application/json");
+}
+
+Status UnsupportedMediaType(const std::string& expected) {
+  return Status(Code::kInvalidArgument, "Content-Type must be " + expected,
+                {FieldViolation{"Content-Type", "unsupported media type"}});
+}
+
+// One unary method: decode (JSON or binary protobuf), call, encode.
+void ServeUnary(TransportContext* ctx, const MethodSpec& m,
+                const httplib::Request& req, httplib::Response& res) {
+  std::unique_ptr<pb::Message> request(m.request_prototype->New());
+  std::unique_ptr<pb::Message> response(m.response_prototype->New());
+  if (m.rest_verb == "POST") {
+    switch (RequestFormat(req)) {
+      case BodyFormat::kJson: {
+        Status s = DecodeJson(req.body, request.get());
+        if (!s.ok()) return SendError(s, res);
+        break;
+      }
+      case BodyFormat::kProtobuf:
+        if (!request->ParseFromString(req.body)) {
+          return SendError(
+              Status(Code::kInvalidArgument,
+                     "body is not a serialized " + request->GetDescriptor()->full_name(),
+                     {FieldViolation{"body", "must be a valid binary protobuf"}}),
+              res);
+        }
+        break;
+      case BodyFormat::kCsv:
+        if (m.decode_csv) {
+          Status s = m.decode_csv(req.body, req.params, request.get());
+          if (!s.ok()) return SendError(s, res);
+          break;
+        }
+        [[fallthrough]];
+      case BodyFormat::kUnsupported:
+        return SendError(UnsupportedMediaType(m.decode_csv ? "application/json, "
+                                                             "application/x-protobuf or text/csv"
+                                                           : "application/json or "
+                                                             "application/x-protobuf"),
+                         res, 415);
+    }
+  }
+  CallContext call{nullptr, t_state.request_id};
+  CallOutcome outcome;
+  Status s = ctx->service->Call(m, request.get(), response.get(), call, &outcome);
+  t_state.cache = CacheHeader(outcome.cache);
+  if (!t_state.cache.empty()) res.set_header("X-Cache", t_state.cache);
+  if (!s.ok()) return SendError(s, res);
+  if (WantsProtobuf(req)) {
+    res.set_content(response->SerializeAsString(), "application/x-protobuf");
+  } else {
+    res.set_content(EncodeJson(*response), "application/json");
+  }
+}
+
+// A stream method over NDJSON: one request item per line in, one result
+// per line out, in order, written as each item finishes (chunked), so
+// memory holds one line, not the body. Line numbers count every line of the
+// body, blank ones included (they are skipped). A client that goes away
+// stops the work at the next item.
+class NdjsonItemStream {
+ public:
+  NdjsonItemStream(TransportContext* ctx, const MethodSpec* m, std::string request_id)
+      : ctx_(ctx), m_(m), request_id_(std::move(request_id)) {}
+
+  // Reads the body through `reader`, writing results to `sink`.
+  void Run(const httplib::ContentReader& reader, httplib::DataSink& sink) {
+    sink_ = &sink;
+    const size_t max_line = ctx_->service->limits().max_request_bytes;
+    const bool read = reader([&](const char* data, size_t n) {
+      pending_.append(data, n);
+      size_t begin = 0;
+      for (size_t end; (end = pending_.find('\n', begin)) != std::string::npos;
+           begin = end + 1) {
+        if (!Answer(std::string_view(pending_).substr(begin, end - begin))) {
+          stopped_ = true;
+          return false;
+        }
+      }
+      pending_.erase(0, begin);
+      if (pending_.size() > max_line) {
+        WriteError(Status(Code::kResourceExhausted,
+                          "line " + std::to_string(line_no_ + 1) + " exceeds " +
+                              std::to_string(max_line) + " bytes",
+                          {FieldViolation{Line(line_no_), "too long"}}));
+        stopped_ = true;
+        return false;
+      }
+      return true;
+    });
+    if (read && !pending_.empty()) Answer(pending_);
+    if (!read && writable_ && !stopped_) {
+      WriteError(Status(Code::kResourceExhausted,
+                        "the body could not be read to its end (over " +
+                            std::to_string(max_line) +
+                            " bytes, or the connection broke); later lines were not scored",
+                        {FieldViolation{"body", "too large or truncated"}}));
+    }
+    sink.done();
+  }
+
+ private:
+  static std::string Line(int index) { return "lines[" + std::to_string(index) + "]"; }
+
+  // False when the client is gone.
+  bool Answer(std::string_view line) {
+    const int index = line_no_++;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) return true;
+    std::unique_ptr<pb::Message> item(m_->request_prototype->New());
+    std::unique_ptr<pb::Message> result(m_->response_prototype->New());
+    Status s = DecodeJson(line, item.get());
+    if (!s.ok()) {
+      WriteError(Status(s.code(), "line " + std::to_string(index + 1) + ": " + s.message(),
+                        {FieldViolation{Line(index), "must be a valid " +
+                                                         item->GetDescriptor()->name() +
+                                                         " JSON object"}}));
+      return writable_;
+    }
+    CallContext call{[this] { return !writable_ || !sink_->is_writable(); }, request_id_};
+    m_->answer_item(item.get(), result.get(), call);
+    Write(*result);
+    return writable_;
+  }
+
+  void WriteError(const Status& s) {
+    balance::v1::CohortResult result;
+    *result.mutable_error() = s.ToProto();
+    Write(result);
+  }
+
+  void Write(const pb::Message& result) {
+    std::string out = EncodeJson(result);
+    out.push_back('\n');
+    writable_ = writable_ && sink_->write(out.data(), out.size());
+  }
+
+  TransportContext* ctx_;
+  const MethodSpec* m_;
+  std::string request_id_;
+  httplib::DataSink* sink_ = nullptr;
+  std::string pending_;
+  int line_no_ = 0;
+  bool writable_ = true;
+  bool stopped_ = false;  // we ended the read (client gone, line too long)
+};
+
+void ServeItemStream(TransportContext* ctx, const MethodSpec& m,
+                     const httplib::Request& req, httplib::Response& res,
+                     const httplib::ContentReader& reader) {
+  const std::string t = MediaType(req.get_header_value("Content-Type"));
+  if (t != "application/x-ndjson" && t != "application/json") {
+    return SendError(UnsupportedMediaType("application/x-ndjson"), res, 415);
+  }
+  // The provider runs after this handler returns, while the connection is
+  // still being served, so the body is read as results are written.
+  auto stream = std::make_shared<NdjsonItemStream>(ctx, &m, t_state.request_id);
+  res.set_chunked_content_provider(
+      "application/x-ndjson", [stream, reader](size_t, httplib::DataSink& sink) {
+        stream->Run(reader, sink);
+        return true;
+      });
 }
 
 }  // namespace
@@ -143,8 +309,6 @@ void RestTransport::RegisterRoutes() {
         std::chrono::duration<double>(Clock::now() - t_state.start).count();
     if (const MethodSpec* m = ctx->service->FindRestRoute(req.method, req.path)) {
       t_state.method = m->name;
-    } else if (req.path == "/v1:scoreCohort") {
-      t_state.method = "ScoreCohort";
     } else if (req.path == "/healthz" || req.path == "/readyz" ||
                req.path == "/metrics" || req.path == "/v1/openapi.json") {
       t_state.method = req.path;
@@ -178,9 +342,7 @@ void RestTransport::RegisterRoutes() {
         s = Status(Code::kInvalidArgument,
                    "malformed HTTP request (status " + std::to_string(res.status) + ")");
     }
-    const int status = res.status;
-    SendError(s, res);
-    res.status = status;  // keep 413/404 as httplib decided
+    SendError(s, res, res.status);  // keep 413/404 as httplib decided
     return httplib::Server::HandlerResponse::Handled;
   }));
 
@@ -212,95 +374,21 @@ void RestTransport::RegisterRoutes() {
 
   for (const MethodSpec& spec : ctx->service->methods()) {
     const MethodSpec* m = &spec;
-    auto handler = [ctx, m](const httplib::Request& req, httplib::Response& res) {
-      std::unique_ptr<pb::Message> request(m->request_prototype->New());
-      std::unique_ptr<pb::Message> response(m->response_prototype->New());
-      if (m->rest_verb == "POST") {
-        switch (RequestFormat(req)) {
-          case BodyFormat::kJson: {
-            Status s = DecodeJson(req.body, request.get());
-            if (!s.ok()) return SendError(s, res);
-            break;
-          }
-          case BodyFormat::kProtobuf:
-            if (!request->ParseFromString(req.body)) {
-              return SendError(
-                  Status(Code::kInvalidArgument,
-                         "body is not a serialized " +
-                             request->GetDescriptor()->full_name(),
-                         {FieldViolation{"body", "must be a valid binary protobuf"}}),
-                  res);
-            }
-            break;
-          case BodyFormat::kUnsupported:
-            SendError(Status(Code::kInvalidArgument,
-                             "Content-Type must be application/json or "
-                             "application/x-protobuf",
-                             {FieldViolation{"Content-Type", "unsupported media type"}}),
-                      res);
-            res.status = 415;
-            return;
-        }
-      }
-      CallContext call{nullptr, t_state.request_id};
-      CallOutcome outcome;
-      Status s = ctx->service->Call(*m, request.get(), response.get(), call, &outcome);
-      t_state.cache = CacheHeader(outcome.cache);
-      if (!t_state.cache.empty()) res.set_header("X-Cache", t_state.cache);
-      if (!s.ok()) return SendError(s, res);
-      if (WantsProtobuf(req)) {
-        res.set_content(response->SerializeAsString(), "application/x-protobuf");
-      } else {
-        res.set_content(EncodeJson(*response), "application/json");
-      }
-    };
-    if (m->rest_verb == "GET") {
-      svr.Get(m->rest_path, handler);
+    if (m->kind == MethodSpec::Kind::kItemStream) {
+      svr.Post(m->rest_path, [ctx, m](const httplib::Request& req, httplib::Response& res,
+                                      const httplib::ContentReader& reader) {
+        ServeItemStream(ctx, *m, req, res, reader);
+      });
+    } else if (m->rest_verb == "GET") {
+      svr.Get(m->rest_path, [ctx, m](const httplib::Request& req, httplib::Response& res) {
+        ServeUnary(ctx, *m, req, res);
+      });
     } else {
-      svr.Post(m->rest_path, handler);
+      svr.Post(m->rest_path, [ctx, m](const httplib::Request& req, httplib::Response& res) {
+        ServeUnary(ctx, *m, req, res);
+      });
     }
   }
-
-  // Cohorts over REST: NDJSON, one CohortRequest per line in, one
-  // CohortResult per line out (same order, errors inline).
-  svr.Post("/v1:scoreCohort", [ctx](const httplib::Request& req,
-                                     httplib::Response& res) {
-    const std::string t = MediaType(req.get_header_value("Content-Type"));
-    if (t != "application/x-ndjson" && t != "application/json") {
-      SendError(Status(Code::kInvalidArgument,
-                       "Content-Type must be application/x-ndjson",
-                       {FieldViolation{"Content-Type", "unsupported media type"}}),
-                res);
-      res.status = 415;
-      return;
-    }
-    CallContext call{nullptr, t_state.request_id};
-    std::string out;
-    size_t begin = 0;
-    int line_no = 0;
-    while (begin < req.body.size()) {
-      size_t end = req.body.find('\n', begin);
-      if (end == std::string::npos) end = req.body.size();
-      std::string_view line(req.body.data() + begin, end - begin);
-      begin = end + 1;
-      if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-      balance::v1::CohortRequest item;
-      balance::v1::CohortResult result;
-      Status s = DecodeJson(line, &item);
-      if (!s.ok()) {
-        s = Status(s.code(), "line " + std::to_string(line_no) + ": " + s.message(),
-                   {FieldViolation{"lines[" + std::to_string(line_no) + "]",
-                                   "must be a valid CohortRequest JSON object"}});
-        *result.mutable_error() = s.ToProto();
-      } else {
-        ctx->service->ScoreCohortItem(&item, &result, call);
-      }
-      out += EncodeJson(result);
-      out.push_back('\n');
-      ++line_no;
-    }
-    res.set_content(out, "application/x-ndjson");
-  });
 }
 
 }  // namespace balance::server

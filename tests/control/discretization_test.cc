@@ -71,7 +71,7 @@ TEST(DiscretizationTest, ZeroOrderHoldScalarClosedForm) {
   EXPECT_NEAR(z.B(0, 0), b * std::expm1(a * dt) / a, 1e-15);
 }
 
-// c2d(d2c(.)) and d2c(c2d(.)) are identities (issue 2: to 1e-12).
+// c2d(d2c(.)) and d2c(c2d(.)) are identities (to 1e-12).
 TEST(DiscretizationTest, RoundTripsAreIdentities) {
   const auto dip = testing::Table1ByHand();
   const LinearModel closed = Table1ClosedLoopCase1();

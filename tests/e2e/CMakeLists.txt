@@ -35,19 +35,23 @@ bid_add_gtest(server_e2e_test
     errors_e2e_test.cc
     ops_e2e_test.cc
     json_codec_test.cc
+    service_table_e2e_test.cc
+    assess_e2e_test.cc
     methods_e2e_test.cc
     recovery_strategy_e2e_test.cc
     strategy_e2e_test.cc
     ${health_srcs}
     ${reflection_dir}/reflection.pb.h
   # bid_recovery / bid_strategy directly: the tests simulate recoveries and
-  # check Kuo identities themselves, whatever BID_SERVER_WIRED_MODULES says.
-  LIBS bid_server_app bid_recovery bid_strategy gRPC::grpc++_reflection
+  # check Kuo identities themselves.
+  LIBS bid_server_app bid_recovery bid_strategy bid_imu bid_control bid_identification
+       gRPC::grpc++_reflection
   LABELS e2e)
 if(TARGET server_e2e_test)
   target_include_directories(server_e2e_test PRIVATE ${e2e_gen})
   target_compile_definitions(server_e2e_test PRIVATE
-    BID_SERVER_BINARY="$<TARGET_FILE:balance-id-server>")
+    BID_SERVER_BINARY="$<TARGET_FILE:balance-id-server>"
+    BALANCE_ID_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
   add_dependencies(server_e2e_test balance-id-server)
   set_source_files_properties(${health_srcs} PROPERTIES COMPILE_OPTIONS -w)
   # Test code needs no optimisation (the server code it drives is built

@@ -23,13 +23,6 @@ class BothTransportsTest : public ::testing::Test {
     rest_ = server_->Rest();
   }
 
-  bool Available(const std::string& name) {
-    for (const auto& m : server_->app().service().methods()) {
-      if (m.name == name) return m.available;
-    }
-    return false;
-  }
-
   // Calls over gRPC and REST JSON, expects OK on both and equal responses
   // (metadata.cache aside), returns the gRPC one.
   template <class Req, class Resp>

@@ -26,7 +26,6 @@ balance::v1::Matrix Mat(uint32_t rows, uint32_t cols, std::vector<double> data) 
 }
 
 TEST_F(MethodsE2e, DesignLqrMatchesScalarRiccatiClosedForms) {
-  if (!Available("DesignLqr")) GTEST_SKIP() << "core/control not in this build";
   balance::v1::DesignLqrRequest r;
   *r.mutable_state_matrix() = Mat(1, 1, {0.0});
   *r.mutable_input_matrix() = Mat(1, 1, {1.0});
@@ -59,7 +58,6 @@ TEST_F(MethodsE2e, DesignLqrMatchesScalarRiccatiClosedForms) {
 }
 
 TEST_F(MethodsE2e, SimulateThenIdentifyRecoversTheScalarCoefficient) {
-  if (!Available("SimulateTrials")) GTEST_SKIP() << "core/control not in this build";
   balance::v1::SimulateTrialsRequest sim;
   sim.mutable_scalar()->set_a(0.6);
   sim.mutable_scalar()->set_process_noise_sd(1.0);
@@ -93,7 +91,6 @@ TEST_F(MethodsE2e, SimulateThenIdentifyRecoversTheScalarCoefficient) {
 }
 
 TEST_F(MethodsE2e, PendulumSimulationAndControllerGain) {
-  if (!Available("SimulateTrials")) GTEST_SKIP() << "core/control not in this build";
   balance::v1::SimulateTrialsRequest sim;
   sim.mutable_pendulum()->set_lqr_case(balance::v1::LQR_CASE_1);
   sim.mutable_pendulum()->set_sensory_noise_sd(0.01);
@@ -128,7 +125,6 @@ TEST_F(MethodsE2e, PendulumSimulationAndControllerGain) {
 }
 
 TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
-  if (!Available("AnalyzeDelayStability")) GTEST_SKIP() << "core/delay not in this build";
   balance::v1::AnalyzeDelayStabilityRequest r;
   r.set_a_per_s2(0.7);
   r.set_tau_s(0.2);
@@ -141,7 +137,7 @@ TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
   auto out = Both(&Stub::AnalyzeDelayStability, "/v1:analyzeDelayStability", r);
   ASSERT_EQ(out.point_roots_size(), 1);
   ASSERT_GE(out.point_roots(0).roots_size(), 1);
-  // Issue 3: rightmost root -1.06068323 +- 1.67880574i (8 digits given).
+  // Reference: rightmost root -1.06068323 +- 1.67880574i (8 digits given).
   EXPECT_NEAR(out.point_roots(0).roots(0).real(), -1.06068323, 1e-8);
   EXPECT_NEAR(std::abs(out.point_roots(0).roots(0).imag()), 1.67880574, 1e-8);
   // gamma* = (-2 + sqrt(2 + a tau^2)) / tau.
@@ -167,43 +163,6 @@ TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
   EXPECT_EQ(v[0].first, "tau_s");
 }
 
-// A method whose core module is in the build never answers 501, and one
-// that is not answers 501 / UNIMPLEMENTED on both transports. In the full
-// build every entry is available, so the second half is checked on a
-// service built with an entry marked unavailable (the same table mechanism
-// the adapters use when CMake leaves a module out).
-TEST_F(MethodsE2e, AvailabilityDecidesUnimplementedOnBothTransports) {
-  int available = 0;
-  for (const auto& m : server_->app().service().methods()) {
-    if (m.rest_verb != "POST") continue;
-    SCOPED_TRACE(m.name);
-    auto res = rest_->Post(m.rest_path, "{}", "application/json");
-    ASSERT_TRUE(res);
-    if (m.available) {
-      ++available;
-      EXPECT_NE(res->status, 501);
-      EXPECT_NE(RestErrorStatus(res->body), "UNIMPLEMENTED");
-    } else {
-      EXPECT_EQ(res->status, 501);
-      EXPECT_EQ(RestErrorStatus(res->body), "UNIMPLEMENTED");
-    }
-  }
-  EXPECT_GT(available, 0);
-
-  const balance::server::MethodSpec missing =
-      balance::server::UnavailableMethod<balance::v1::DesignLqrRequest,
-                                         balance::v1::DesignLqrResponse>(
-          "DesignLqr", "/v1:designLqr", "core/control");
-  balance::v1::DesignLqrRequest request;
-  balance::v1::DesignLqrResponse response;
-  const balance::server::Status s = server_->app().service().Call(
-      missing, &request, &response, {nullptr, "test"}, nullptr);
-  EXPECT_EQ(s.code(), balance::server::Code::kUnimplemented);
-  EXPECT_NE(s.message().find("core/control"), std::string::npos) << s.message();
-  EXPECT_EQ(balance::server::HttpStatusFor(s.code()), 501);
-  EXPECT_EQ(static_cast<int>(s.code()), static_cast<int>(grpc::StatusCode::UNIMPLEMENTED));
-}
-
 // Every kind of cohort item reaches its method: each oneof field of
 // CohortRequest has a served method of that request type and a CohortResult
 // field of the same name holding that method's response type.
@@ -227,9 +186,6 @@ TEST_F(MethodsE2e, EveryCohortItemKindHasItsMethodAndResultField) {
 // A mixed cohort (LQR design, strategy analysis and its fit, an empty item)
 // over the stream answers each item exactly as the unary call does.
 TEST_F(MethodsE2e, MixedCohortStreamMatchesUnaryCalls) {
-  if (!Available("DesignLqr") || !Available("AnalyzeStrategies")) {
-    GTEST_SKIP() << "core/control or core/strategy not in this build";
-  }
   balance::v1::DesignLqrRequest lqr;
   lqr.set_lqr_case(balance::v1::LQR_CASE_1);
   balance::v1::AnalyzeStrategiesRequest strategies;

@@ -25,7 +25,7 @@ class RecoveryStrategyE2e : public BothTransportsTest {};
 
 // A noise-free push recovery of eq. (3) simulated with core/recovery's DDE
 // integrator (RK4, error ~1e-12 rad): quiet standing, a smooth 0.3 s push at
-// t = 0 scaled to a 3.87 deg peak (seed 002's mean excursion), 120 Hz from
+// t = 0 scaled to a 3.87 deg peak (Zelei et al.'s mean excursion), 120 Hz from
 // t = -1 s to 20 s.
 balance::v1::RecoveryTrial SimulatedRecovery(double a, double p, double d, double tau,
                                              double sign, balance::v1::PushDirection dir) {
@@ -50,8 +50,7 @@ struct Truth {
 };
 
 TEST_F(RecoveryStrategyE2e, FitDelayedPdRecoversSimulatedParameters) {
-  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
-  const double a = 0.75;  // s^-2, a subject of seed 002's size (eq. 4)
+  const double a = 0.75;  // s^-2, a subject of Zelei et al.'s size (eq. 4)
   // Two trials near the paper's Table 1 means, one per direction.
   const Truth truth[] = {{5.4, 3.6, 0.20}, {6.0, 3.9, 0.15}};
   balance::v1::FitDelayedPdRequest r;
@@ -103,7 +102,6 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdRecoversSimulatedParameters) {
 // segment, so the fit from markers equals the fit from the tilt up to the
 // rounding of atan(tan theta) (~1e-16 rad; 1e-9 relative on p, d, tau).
 TEST_F(RecoveryStrategyE2e, FitDelayedPdFromMarkersEqualsFitFromTilt) {
-  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   balance::v1::FitDelayedPdRequest from_tilt;
   from_tilt.set_sample_period_s(1.0 / 120.0);
   from_tilt.set_a_per_s2(0.75);
@@ -139,7 +137,7 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdFromMarkersEqualsFitFromTilt) {
   ExpectFieldError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", bad, "trials[0].markers");
 }
 
-// Seed 002's protocol over both transports: a still 3.87 deg lean held
+// The force-release protocol of Zelei et al. 2021 over both transports: a still 3.87 deg lean held
 // against a force released at t0 = 1.0037 s (between two 120 Hz frames),
 // the controller regulating the lean until t0 + tau (eq. 3 plus the input
 // p theta_s on [t0, t0 + tau), simulated independently by core/recovery's
@@ -149,7 +147,6 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdFromMarkersEqualsFitFromTilt) {
 // history errors (measured 0.03-0.09 ms, core test
 // ForceReleaseFitTest.NoiseFreeRecoversParametersAndLean).
 TEST_F(RecoveryStrategyE2e, FitDelayedPdFromForceRelease) {
-  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   const double a = 0.75, p = 5.4, d = 3.6, tau = 0.10, lean = -3.87 * kDegree;
   const double phase = 0.0037;  // release between samples
   recovery::DdeSimulationOptions o;
@@ -203,7 +200,6 @@ TEST_F(RecoveryStrategyE2e, FitDelayedPdFromForceRelease) {
 }
 
 TEST_F(RecoveryStrategyE2e, FitDelayedPdErrorsNameTheField) {
-  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   balance::v1::FitDelayedPdRequest good;
   good.set_sample_period_s(1.0 / 120.0);
   good.set_a_per_s2(0.75);
@@ -242,7 +238,6 @@ balance::v1::AnalyzeStrategiesRequest Strategies(double mu, double sigma) {
 }
 
 TEST_F(RecoveryStrategyE2e, AnalyzeStrategiesGainIdentityAndDelayMargin) {
-  if (!Available("AnalyzeStrategies")) GTEST_SKIP() << "core/strategy not in this build";
   const double mu = 0.99, sigma = 4.0;
   const auto out = Both(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", Strategies(mu, sigma));
   ASSERT_EQ(out.gain().rows(), 2u);
@@ -287,7 +282,6 @@ TEST_F(RecoveryStrategyE2e, AnalyzeStrategiesGainIdentityAndDelayMargin) {
 }
 
 TEST_F(RecoveryStrategyE2e, AnalyzeStrategiesErrorsNameTheField) {
-  if (!Available("AnalyzeStrategies")) GTEST_SKIP() << "core/strategy not in this build";
   ExpectFieldError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", Strategies(1.0, 1.0), "mu");
   ExpectFieldError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", Strategies(0.99, 0.0),
                    "sigma");
@@ -299,12 +293,11 @@ TEST_F(RecoveryStrategyE2e, AnalyzeStrategiesErrorsNameTheField) {
                    "initial_angles_rad");
 }
 
-// Seed 002 Fig. 4, subject 9: gamma* = -2.98 -> -1.84 at (p*, d*) under
+// Zelei et al. 2021, Fig. 4, subject 9: gamma* = -2.98 -> -1.84 at (p*, d*) under
 // +-10 % (read along the node-spiral line, window on d). a from Table 3
 // (95 kg, 1.92 m, h = 0.55 l) by eq. (4); tau inverted from gamma* = -2.98
 // (docs/delay.md). The paper prints 2 decimals: tolerance 0.01.
 TEST_F(RecoveryStrategyE2e, DelaySensitivityDefaultsToThePapersFigure4) {
-  if (!Available("AnalyzeDelayStability")) GTEST_SKIP() << "core/delay not in this build";
   const double l = 1.92, h = 0.55 * l, g = 9.81;
   const double a = 0.09 * g * h / (0.05 * l * l + h * h);
   const double gs = -2.98, qa = gs * gs - a, qb = 4 * gs;

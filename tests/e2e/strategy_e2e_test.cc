@@ -59,9 +59,6 @@ class StrategyE2e : public BothTransportsTest {
  protected:
   void SetUp() override {
     BothTransportsTest::SetUp();
-    if (!Available("AnalyzeStrategies") || !Available("FitStrategyObjectives")) {
-      GTEST_SKIP() << "core/strategy not in this build";
-    }
   }
 };
 

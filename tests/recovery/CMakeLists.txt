@@ -1,4 +1,4 @@
-# Tests of bid_recovery (seed 002 fits, statistics, DDE simulation).
+# Tests of bid_recovery (Zelei et al. 2021 fits, statistics, DDE simulation).
 bid_add_gtest(recovery_tests
   SOURCES
     pendulum_model_test.cc

@@ -1,4 +1,4 @@
-// Fits from the release of a held force (seed 002's protocol, Methods
+// Fits from the release of a held force (the force-release protocol of Zelei et al. 2021, Methods
 // "Procedure"; FitStartModel::kForceRelease, output_error_fit.h
 // "Force-release model"). The recordings come from the independent
 // simulator (dde_simulator.h, RK4 at 1 ms from the exact constant lean),
@@ -74,7 +74,7 @@ TEST(ForceReleaseFitTest, FreeResponseModelCannotExplainARelease) {
   EXPECT_GT(wrong.output_error.rms_rad, 50 * 2e-6) << wrong.BriefReport();
 }
 
-// Issue 3 acceptance from the release instant (0.02 deg noise, 120 Hz):
+// Fit acceptance from the release instant (0.02 deg noise, 120 Hz):
 // tau within 5 ms, p and d within 5 %. Measured over seeds 1-40
 // (recovery_fit_start_study): 40/40 at 0.15 and 0.20 s (worst 2.8 / 2.3 /
 // 1.8 / 2.0 ms).

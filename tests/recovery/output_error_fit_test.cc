@@ -99,8 +99,8 @@ TEST(OutputErrorFitTest, NoiseFreeRecoversParametersExactly) {
   }
 }
 
-// Issue 3 acceptance: tau in {0.10, 0.15, 0.20} s, (p, d) near the paper's
-// means (5.4, 3.6), a of seed 002 subjects, 120 Hz, 0.02 deg white tilt
+// Fit acceptance: tau in {0.10, 0.15, 0.20} s, (p, d) near the paper's
+// means (5.4, 3.6), a of Zelei et al. 2021 subjects, 120 Hz, 0.02 deg white tilt
 // noise: tau within 5 ms, p and d within 5 %, on every seed. The issue lets
 // the caller give t1 ("detect t1 (maximum excursion) unless given"):
 // `window_start_s` empty detects it (the paper's protocol), kPushEnd gives

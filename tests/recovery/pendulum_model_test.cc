@@ -9,7 +9,7 @@
 namespace balance::recovery {
 namespace {
 
-// Subject 9 of seed 002, Table 3: 95 kg, 192 cm. Reference values computed
+// Subject 9 of Zelei et al. 2021, Table 3: 95 kg, 192 cm. Reference values computed
 // by hand from the Methods formulas (independent of the code path):
 //   h   = 0.521 * 1.92             = 1.00032 m
 //   J_G = 0.6 * 95 * 1.92^2 / 12   = 17.5104 kg m^2

@@ -21,7 +21,7 @@ struct Case {
   double tau, p, d, mass, height;
 };
 
-// Issue 3 acceptance cases: tau in {0.10, 0.15, 0.20} s, (p, d) around the
+// Fit acceptance cases: tau in {0.10, 0.15, 0.20} s, (p, d) around the
 // paper's means (Table 1: 5.37, 3.55), a of subjects of Table 3, 120 Hz,
 // the paper's grid procedure: tau within +-5 ms, p and d within 5%.
 // KNOWN GAP (docs/recovery.md): with 0.02 deg white tilt noise the eq. (11)
@@ -40,7 +40,7 @@ TEST_P(AcceptanceFit, RecoversDelayAndGainsNoiseFree) {
   trial.d = c.d;
   trial.noise_sd_rad = 0.0;
   trial.posture_offset_rad = 0.8 * kDegree;
-  trial.duration_s = 20.0;  // 15 s of quiet standing after t2, as in seed 002
+  trial.duration_s = 20.0;  // 15 s of quiet standing after t2, as in Zelei et al. 2021
   const RecoveryFit fit = FitRecovery(MakeSyntheticRecovery(trial), trial.a);
   EXPECT_NEAR(fit.tau_s, c.tau, 0.005) << fit.BriefReport();
   EXPECT_NEAR(fit.p, c.p, 0.05 * c.p) << fit.BriefReport();
@@ -189,7 +189,7 @@ TEST(RecoveryFitTest, DecayRateAtZeroDelayIsOdeRoot) {
   EXPECT_NEAR(DecayRate(1.0, 0.0, 5.0, 3.0), -1.5, 1e-15);
   // lambda^2 + 5 lambda + 4 = 0 -> -1, -4.
   EXPECT_NEAR(DecayRate(1.0, 0.0, 5.0, 5.0), -1.0, 1e-15);
-  // tau > 0 delegates to the root finder (issue 3's reference root).
+  // tau > 0 delegates to the root finder (the reference root).
   EXPECT_NEAR(DecayRate(0.7, 0.2, 3.0, 2.0), -1.06068323, 1e-8);
 }
 

@@ -16,7 +16,7 @@ namespace {
 using testing::MakeSyntheticRecovery;
 using testing::SyntheticTrial;
 
-// A simulated subject in the layout of seed 002: 10 PA + 10 AP recoveries
+// A simulated subject in the layout of Zelei et al. 2021: 10 PA + 10 AP recoveries
 // with (tau, p, d) drawn around Table 1 (noise-free recordings so the fits
 // reproduce the draws; fit accuracy itself is tested in recovery_fit_test).
 struct SimulatedSubject {
@@ -77,7 +77,7 @@ TEST(SubjectSummaryTest, ReproducesTable1And2Layout) {
   EXPECT_NEAR(s.p.both.mean, p, 0.01 * p);
   EXPECT_NEAR(s.d.both.mean, d, 0.01 * d);
   // Chart landmarks at the mean delay; gamma* against the closed form
-  // (-2 + sqrt(2 + a tau^2)) / tau (issue 3) computed here independently.
+  // (-2 + sqrt(2 + a tau^2)) / tau computed here independently.
   EXPECT_DOUBLE_EQ(s.plant_at_mean_delay.tau, s.tau_s.both.mean);
   const double t = s.tau_s.both.mean;
   EXPECT_NEAR(s.fastest.gamma, (-2.0 + std::sqrt(2.0 + subject.a * t * t)) / t, 1e-10);

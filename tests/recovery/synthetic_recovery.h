@@ -1,10 +1,10 @@
 // Synthetic recoveries for the recovery tests, sampled at 120 Hz from
 // t = -1 s and scaled to a maximum excursion of 3.87 deg (the mean
-// excursion of seed 002, Results):
+// excursion of Zelei et al. 2021, Results):
 //  - MakeSyntheticRecovery: quiet standing (theta = 0) until a smooth push
 //    of push_duration_s (default 0.3 s) at t = 0, then the delayed-PD
 //    response of eq. (3);
-//  - MakeSyntheticRelease: seed 002's protocol, a still lean theta_s held
+//  - MakeSyntheticRelease: the force-release protocol of Zelei et al. 2021, a still lean theta_s held
 //    against a force released at t = 0; the controller regulates theta_s
 //    until the release is sensed at tau (output_error_fit.h, "Force-release
 //    model"): eq. (3) plus the input p theta_s on [0, tau).
@@ -85,8 +85,8 @@ inline RecoveryRecording MakeSyntheticRelease(const SyntheticTrial& trial) {
   });
 }
 
-/// Issue 3's acceptance cases: tau in {0.10, 0.15, 0.20} s, (p, d) around
-/// the paper's means (5.4, 3.6), a of a seed 002 subject (Table 3 mass and
+/// The delayed-PD fit acceptance cases: tau in {0.10, 0.15, 0.20} s, (p, d) around
+/// the paper's means (5.4, 3.6), a of a Zelei et al. 2021 subject (Table 3 mass and
 /// height, eq. 4).
 struct AcceptanceCase {
   double tau, p, d, mass, height;

@@ -51,7 +51,7 @@ const DipCellResult& Cell(LqrCase c, double sigma_e, double sigma_v) {
 
 TEST(DipCase1Acceptance, OlsSystemErrorAtLowMeasurementNoise) {
   // Paper: mean e_A,OLS = 40.5 % at sigma_e = 0.01, sigma_v = 0.001.
-  // Band 35-46 % (issue 2): +/- ~5.5 points covers the Monte-Carlo error of a
+  // Band 35-46 %: +/- ~5.5 points covers the Monte-Carlo error of a
   // 10-iteration mean (SD of e_A,OLS across iterations is reported next to the
   // mean in docs/REPRODUCTION.md) and the unspecified details of the paper's
   // simulator (initial state, noise discretisation).
