@@ -33,6 +33,9 @@ bool FusionOptions::IsValid(std::string* error) const {
   if (!Positive(time_constant_s) || time_constant_s > 1e4) {
     return Fail(error, "fusion.time_constant_s must be in (0, 1e4] s");
   }
+  if (angular_acceleration_half_window < 1 || angular_acceleration_half_window > 1000) {
+    return Fail(error, "fusion.angular_acceleration_half_window must be in [1, 1000]");
+  }
   return true;
 }
 

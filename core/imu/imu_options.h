@@ -57,6 +57,15 @@ struct FusionOptions {
   /// phase lag and, the two passes' errors being nearly uncorrelated,
   /// lowers the noise-induced error by about sqrt(2).
   bool zero_phase = true;
+  /// Lever-arm compensation: angular acceleration by the central difference
+  /// (w[k+h] - w[k-h]) / (t[k+h] - t[k-h]) over h = this many samples
+  /// (one-sided at the ends). h = 1 keeps the compensation exact up to
+  /// O(dt^2) at every frequency the filter passes; a wider h smooths the
+  /// differentiated gyro noise but leaves the high-frequency body
+  /// acceleration in the accelerometer, a coloured angle error that biased
+  /// CR(10) gains (e_K 0.16 at h = 5 against 0.06 at h = 1 in the DIP test,
+  /// docs/imu.md).
+  int angular_acceleration_half_window = 1;
 
   bool IsValid(std::string* error) const;
 };

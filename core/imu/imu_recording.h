@@ -76,6 +76,11 @@ struct ImuSensorRecording {
   /// Optional sample times (s), N entries: strictly increasing with no step
   /// above 1.5 sample periods. Empty: uniform at the recording's period.
   Eigen::VectorXd timestamps;
+  /// Sensor height along the segment above its lower joint (m): the ankle
+  /// for a lower-body sensor or a single sensor (whole-body pendulum), the
+  /// hip for the upper sensor of two. > 0 turns on the lever-arm
+  /// compensation of the accelerometer (docs/imu.md); 0 = not compensated.
+  double height_above_joint_m = 0.0;
   /// Optional N x 3 magnetometer samples; accepted and ignored (indoor
   /// fields are too disturbed for heading, and tilt does not need it).
   Eigen::MatrixXd magnetic_field;
@@ -92,6 +97,9 @@ struct ImuRecording {
   /// Nominal sample period (s): the step when timestamps are absent and the
   /// reference of the gap check when they are present.
   double sample_period = 0.01;
+  /// Ankle-to-hip height (m) of the subject, for the lever-arm compensation
+  /// of the upper sensor of two (the hip's own acceleration); 0 = none.
+  double hip_height_m = 0.0;
 };
 
 const char* ToString(AccelerationUnit unit);

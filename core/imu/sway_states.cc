@@ -64,6 +64,9 @@ SiSamples CheckAndConvert(const ImuSensorRecording& s, const std::string& path,
     Require(s.magnetic_field.rows() == n && s.magnetic_field.cols() == 3, kFn,
             Argument(path + ".magnetic_field"), "must be empty or N x 3 like acceleration");
   }
+  Require(std::isfinite(s.height_above_joint_m) && s.height_above_joint_m >= 0.0 &&
+              s.height_above_joint_m <= 3.0,
+          kFn, Argument(path + ".height_above_joint_m"), "must be in [0, 3] m (0: not compensated)");
   SiSamples out;
   out.acceleration = s.acceleration;
   if (s.acceleration_unit == AccelerationUnit::kStandardGravity) out.acceleration *= kStandardGravity;
@@ -197,6 +200,9 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
   Require(std::isfinite(dt) && dt > 0.0 && dt <= 1.0, kFn, Argument("sample_period"),
           "must be in (0, 1] s");
   Require(!recording.trials.empty(), kFn, Argument("trials"), "must not be empty");
+  Require(std::isfinite(recording.hip_height_m) && recording.hip_height_m >= 0.0 &&
+              recording.hip_height_m <= 3.0,
+          kFn, Argument("hip_height_m"), "must be in [0, 3] m (0: not compensated)");
 
   SwayStatesResult result;
   const TrialLayout first = ClassifyTrial(recording.trials[0], 0);
@@ -217,6 +223,8 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
             Argument("trials", i).Member("sensors"), "must have the layout of trials[0]");
     SwayTrialStates out;
     Eigen::Index n = -1;
+    std::vector<Eigen::MatrixXd> forces, rates;
+    std::vector<Eigen::VectorXd> steps;
     for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
       const ImuSensorRecording& sensor = trial.sensors[j];
       const std::string path = SensorPath(i, j);
@@ -287,10 +295,28 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
           ResidualGyroBias(force, rate, si.step, window.start, window.length);
       rate.rowwise() -= residual.transpose();
       cal.gyro_bias += cal.sensor_to_segment.transpose() * residual;
-      out.segment_tilt.push_back(FuseTilt(force, rate, si.step, options.fusion));
+      forces.push_back(force);
+      rates.push_back(std::move(rate));
+      steps.push_back(si.step);
       summary.max_mounting_tilt_rad = std::max(summary.max_mounting_tilt_rad, cal.mounting_tilt_rad);
       summary.max_gyro_bias_norm = std::max(summary.max_gyro_bias_norm, cal.gyro_bias.norm());
       out.calibration.push_back(cal);
+    }
+    // Linear acceleration of each sensor (lever-arm compensation), then tilt.
+    const int lower = layout.lower >= 0 ? layout.lower : layout.upper;
+    const Eigen::MatrixXd lower_alpha = AngularAcceleration(rates[lower], steps[lower], options.fusion);
+    for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
+      const double h = trial.sensors[j].height_above_joint_m;
+      const bool upper_of_two = layout.model == SwayModel::kDoubleInvertedPendulum && j == layout.upper;
+      if (h > 0.0 || (upper_of_two && recording.hip_height_m > 0.0)) {
+        const Eigen::MatrixXd alpha =
+            j == lower ? lower_alpha : AngularAcceleration(rates[j], steps[j], options.fusion);
+        forces[j] -= LeverArmAcceleration(alpha, rates[j], h);
+        if (upper_of_two) {
+          forces[j] -= LeverArmAcceleration(lower_alpha, rates[lower], recording.hip_height_m);
+        }
+      }
+      out.segment_tilt.push_back(FuseTilt(forces[j], rates[j], steps[j], options.fusion));
     }
     if (layout.model == SwayModel::kSingleInvertedPendulum) {
       out.states = out.segment_tilt[layout.upper];

@@ -19,12 +19,23 @@ namespace balance::imu {
 /// specific_force and angular_rate are N x 3 in segment coordinates (bias
 /// already removed); step(k) = t_k - t_{k-1} for k >= 1 (step(0) unused).
 /// With options.zero_phase the mean of a forward and a backward pass.
-/// The filter starts from the mean accelerometer tilt of the first
-/// min(N, ceil(tau / step(1))) samples, so no start-up transient of the
-/// size of one sample's noise remains.
+/// The forward pass starts from the value a backward pass reaches at the
+/// first sample, so no start-up transient remains when N >> tau / dt.
 Eigen::MatrixXd FuseTilt(const Eigen::Ref<const Eigen::MatrixXd>& specific_force,
                          const Eigen::Ref<const Eigen::MatrixXd>& angular_rate,
                          const Eigen::Ref<const Eigen::VectorXd>& step,
                          const FusionOptions& options);
+
+/// N x 3 angular acceleration by the central difference of options'
+/// half window (one-sided near the ends); step as for FuseTilt.
+Eigen::MatrixXd AngularAcceleration(const Eigen::Ref<const Eigen::MatrixXd>& angular_rate,
+                                    const Eigen::Ref<const Eigen::VectorXd>& step,
+                                    const FusionOptions& options);
+
+/// Linear acceleration (segment frame) of a point at height h on the segment
+/// axis above a joint at rest: alpha x s + w x (w x s), s = [0, 0, h].
+Eigen::MatrixXd LeverArmAcceleration(const Eigen::Ref<const Eigen::MatrixXd>& angular_acceleration,
+                                     const Eigen::Ref<const Eigen::MatrixXd>& angular_rate,
+                                     double height);
 
 }  // namespace balance::imu

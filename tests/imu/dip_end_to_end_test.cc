@@ -26,6 +26,7 @@ struct Scenario {
   control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
   std::vector<Eigen::MatrixXd> truth;  // noise-free states x[t]
   SwayStatesResult derived;
+  ImuRecording recording;
   SyntheticSensorSpec shank, trunk;
 };
 
@@ -55,18 +56,21 @@ const Scenario& GetScenario() {
     s.truth = control::SimulateDip(s.paper.parameters, s.paper.lqr.K, o);
     ImuRecording rec;
     rec.sample_period = o.dt;
+    rec.hip_height_m = s.paper.parameters.l1;
     for (std::size_t i = 0; i < s.truth.size(); ++i) {
       s.shank = Spec(SensorPlacement::kShank, 0, 0.30, 100 + i);
       s.trunk = Spec(SensorPlacement::kTrunk, 1, 0.30, 200 + i);
       ImuTrial trial;
       trial.sensors.push_back(SynthesizeImu(s.truth[i], o.dt, PendulumKind::kDouble, s.shank));
       trial.sensors.push_back(SynthesizeImu(s.truth[i], o.dt, PendulumKind::kDouble, s.trunk));
+      trial.sensors[0].height_above_joint_m = s.shank.height_on_segment;
+      trial.sensors[1].height_above_joint_m = s.trunk.height_on_segment;
       rec.trials.push_back(std::move(trial));
     }
-    ImuOptions opt;
-    opt.still.fail_if_not_still = false;
-    s.derived = DeriveSwayStates(rec, opt);
-    for (const auto& c : s.derived.trials[0].calibration) std::printf("still acc sd %g gyro rms %g tilt %g\n", c.still_acceleration_magnitude_sd, c.still_angular_rate_rms, c.mounting_tilt_rad / kDeg);
+    ImuOptions options;  // whole-trial still window
+    options.still.fail_if_not_still = false;  // see StillWindowFlagsTheSimulatedBody
+    s.derived = DeriveSwayStates(rec, options);
+    s.recording = std::move(rec);
     return s;
   }();
   return scenario;
@@ -108,19 +112,69 @@ TEST(DipEndToEnd, RecoversJointAnglesWithinTwoTenthsOfADegree) {
 
 TEST(DipEndToEnd, CalibrationFindsMountingTiltAndGyroBias) {
   const Scenario& s = GetScenario();
-  for (const SwayTrialStates& trial : s.derived.trials) {
+  for (std::size_t i = 0; i < s.truth.size(); ++i) {
+    const SwayTrialStates& trial = s.derived.trials[i];
+    ASSERT_EQ(trial.calibration.size(), 2u);
+    // A segment at mean tilt phi under a 15 deg pitch mount shows gravity
+    // Ry(-(15 deg + phi)) z in nominal coordinates (docs/imu.md), so the
+    // removed tilt is 15 deg + the trial's mean absolute segment angle
+    // (q1, q1 + q2). The tangential accelerations average out over 90 s
+    // ((w_end - w_0) h / T ~ 1e-4 m/s^2, 0.01 deg), but the centripetal
+    // one of a sensor a distance d in front of / behind the segment axis,
+    // -w^2 d along the anterior axis, does not: it turns the mean gravity
+    // direction by up to mean(w^2) |d| / g (0.04 deg for the trunk sensor).
+    const double phi1 = s.truth[i].col(0).mean();
+    const double phi2 = phi1 + s.truth[i].col(1).mean();
+    const double w1 = s.truth[i].col(2).squaredNorm() / s.truth[i].rows();
+    const double w2 = (s.truth[i].col(2) + s.truth[i].col(3)).squaredNorm() / s.truth[i].rows();
+    const double g = 9.81;
+    EXPECT_NEAR(trial.calibration[0].mounting_tilt_rad, 15.0 * kDeg + phi1,
+                0.01 * kDeg + w1 * std::abs(s.shank.anterior_offset) / g);
+    EXPECT_NEAR(trial.calibration[1].mounting_tilt_rad, 15.0 * kDeg + phi2,
+                0.01 * kDeg + w2 * std::abs(s.trunk.anterior_offset) / g);
     for (const SensorCalibration& cal : trial.calibration) {
-      // Mounting tilt 15 deg plus the trial's mean posture (sway means of
-      // hundredths of a degree): 0.2 deg bounds both.
-      EXPECT_NEAR(cal.mounting_tilt_rad, 15.0 * kDeg, 0.2 * kDeg);
-      // Bias estimate = bias + mean angular rate over 90 s (~1e-5 rad/s) +
-      // noise/sqrt(N) = 0.005 / 95 = 5e-5 rad/s; 3e-4 is > 5 SD.
-      EXPECT_NEAR(cal.gyro_bias(0), 0.01, 3e-4);
-      EXPECT_NEAR(cal.gyro_bias(1), 0.01, 3e-4);
-      EXPECT_NEAR(cal.gyro_bias(2), 0.01, 3e-4);
+      // Bias 0.01 rad/s per axis. Errors: gyro noise 0.005 / sqrt(9000) =
+      // 5e-5 rad/s per axis, and the drift-corrected (slope) part for the
+      // two horizontal axes; 3e-4 rad/s is 6 noise SDs and below the
+      // 5e-4 rad/s that a plain window mean would be off by (the trunk
+      // turns by ~0.04 rad over 90 s).
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(cal.gyro_bias(c), 0.01, 3e-4) << "axis " << c;
     }
   }
-  EXPECT_TRUE(s.derived.warnings.empty());
+}
+
+TEST(DipEndToEnd, StillWindowFlagsTheSimulatedBody) {
+  // The simulated DIP is driven by white torque noise (sigma_e on every
+  // state, through K), so its sensors' |a| fluctuate far more than in human
+  // quiet standing (trunk SD ~1.5 m/s^2 against the 0.2 m/s^2 threshold).
+  // Each sensor must be flagged exactly when the SD of |a| computed here
+  // (1/N, whole trial) or the gyro RMS about its mean exceeds the threshold.
+  const Scenario& s = GetScenario();
+  const StillWindowOptions thresholds;
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < s.recording.trials.size(); ++i) {
+    for (int j = 0; j < 2; ++j) {
+      const ImuSensorRecording& r = s.recording.trials[i].sensors[j];
+      const Eigen::VectorXd mag = r.acceleration.rowwise().norm();
+      const double sd = std::sqrt((mag.array() - mag.mean()).square().mean());
+      const Eigen::MatrixXd w = r.angular_rate.rowwise() - r.angular_rate.colwise().mean();
+      const double rms = std::sqrt(w.squaredNorm() / w.rows());
+      const SensorCalibration& cal = s.derived.trials[i].calibration[j];
+      EXPECT_NEAR(cal.still_acceleration_magnitude_sd, sd, 1e-9 * sd);
+      EXPECT_NEAR(cal.still_angular_rate_rms, rms, 1e-9 * rms);
+      const bool flagged = sd > thresholds.max_acceleration_magnitude_sd ||
+                           rms > thresholds.max_angular_rate_rms;
+      bool warned = false;
+      for (const ImuWarning& warning : s.derived.warnings) {
+        warned |= warning.code == ImuWarningCode::kStillWindowNotStill &&
+                  warning.trial == static_cast<int>(i) && warning.sensor == j;
+      }
+      EXPECT_EQ(warned, flagged) << "trial " << i << " sensor " << j;
+      expected += flagged ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(s.derived.warnings.size(), expected);
+  EXPECT_GT(expected, 0u);
 }
 
 TEST(DipEndToEnd, Cr10GainErrorOnDerivedStatesComparableToDirectNoise) {
