@@ -12,7 +12,7 @@
 namespace balance::imu {
 
 /// Standard gravity (m/s^2), used only to convert accelerometer samples in g.
-inline constexpr double kStandardGravity = 9.80665;
+inline constexpr double kStandardGravityMps2 = 9.80665;
 
 enum class AccelerationUnit {
   kUnspecified = 0,

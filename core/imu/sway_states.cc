@@ -69,7 +69,7 @@ SiSamples CheckAndConvert(const ImuSensorRecording& s, const std::string& path,
           kFn, Argument(path + ".height_above_joint_m"), "must be in [0, 3] m (0: not compensated)");
   SiSamples out;
   out.acceleration = s.acceleration;
-  if (s.acceleration_unit == AccelerationUnit::kStandardGravity) out.acceleration *= kStandardGravity;
+  if (s.acceleration_unit == AccelerationUnit::kStandardGravity) out.acceleration *= kStandardGravityMps2;
   out.angular_rate = s.angular_rate;
   if (s.angular_rate_unit == AngularRateUnit::kDegreesPerSecond) out.angular_rate *= kPi / 180.0;
   out.step = Eigen::VectorXd::Constant(n, sample_period);
@@ -277,7 +277,7 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
         Require(!options.still.fail_if_not_still, kFn, Argument(path), rule.str());
         result.warnings.push_back({ImuWarningCode::kStillWindowNotStill, i, j, path + " " + rule.str()});
       }
-      Require(still.mean_acceleration.norm() > 0.1 * kStandardGravity, kFn,
+      Require(still.mean_acceleration.norm() > 0.1 * kStandardGravityMps2, kFn,
               Argument(path + ".acceleration"),
               "mean over the still window is far below 1 g; gravity direction undefined");
       cal.sensor_to_segment = AlignToGravity(nominal, still.mean_acceleration);
@@ -321,13 +321,13 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
     if (layout.model == SwayModel::kSingleInvertedPendulum) {
       out.states = out.segment_tilt[layout.upper];
     } else {
-      const Eigen::MatrixXd& lower = out.segment_tilt[layout.lower];
-      const Eigen::MatrixXd& upper = out.segment_tilt[layout.upper];
+      const Eigen::MatrixXd& lower_tilt = out.segment_tilt[layout.lower];
+      const Eigen::MatrixXd& upper_tilt = out.segment_tilt[layout.upper];
       out.states.resize(n, 4);
-      out.states.col(0) = lower.col(0);
-      out.states.col(1) = upper.col(0) - lower.col(0);
-      out.states.col(2) = lower.col(2);
-      out.states.col(3) = upper.col(2) - lower.col(2);
+      out.states.col(0) = lower_tilt.col(0);
+      out.states.col(1) = upper_tilt.col(0) - lower_tilt.col(0);
+      out.states.col(2) = lower_tilt.col(2);
+      out.states.col(3) = upper_tilt.col(2) - lower_tilt.col(2);
     }
     summary.total_samples += static_cast<long>(n);
     result.trials.push_back(std::move(out));

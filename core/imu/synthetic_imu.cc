@@ -133,7 +133,7 @@ ImuSensorRecording SynthesizeImu(const Eigen::Ref<const Eigen::MatrixXd>& states
   const Eigen::Vector3d up(0.0, 0.0, spec.gravity);
   control::NormalRng rng(spec.seed);
   const double acc_scale =
-      spec.acceleration_unit == AccelerationUnit::kStandardGravity ? 1.0 / kStandardGravity : 1.0;
+      spec.acceleration_unit == AccelerationUnit::kStandardGravity ? 1.0 / kStandardGravityMps2 : 1.0;
   const double rate_scale = spec.angular_rate_unit == AngularRateUnit::kDegreesPerSecond ? 180.0 / kPi : 1.0;
 
   ImuSensorRecording out;
