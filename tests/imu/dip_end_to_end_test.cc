@@ -4,7 +4,9 @@
 // noise, gyro bias and a 15 deg mounting tilt, DeriveSwayStates turns them
 // back into [q1, q2, q1dot, q2dot], and both the states and the CR(10)
 // controller gain (eq. 13) are compared with the truth.
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -175,6 +177,29 @@ TEST(DipEndToEnd, StillWindowFlagsTheSimulatedBody) {
   }
   EXPECT_EQ(s.derived.warnings.size(), expected);
   EXPECT_GT(expected, 0u);
+}
+
+TEST(DipEndToEnd, SummaryCountsWhatTheTrialsHold) {
+  const Scenario& s = GetScenario();
+  const SwayStatesSummary& m = s.derived.summary;
+  EXPECT_EQ(m.model, SwayModel::kDoubleInvertedPendulum);
+  EXPECT_EQ(m.num_trials, 5);
+  EXPECT_EQ(m.num_sensors, 2);
+  EXPECT_EQ(m.total_samples, 5L * 9000L);
+  EXPECT_EQ(m.num_warnings, static_cast<int>(s.derived.warnings.size()));
+  double tilt = 0.0, bias = 0.0;
+  for (const SwayTrialStates& t : s.derived.trials) {
+    EXPECT_EQ(t.states.rows(), 9000);
+    EXPECT_NEAR(t.timestamps(8999), 89.99, 1e-9);  // k * sample_period
+    for (const SensorCalibration& c : t.calibration) {
+      tilt = std::max(tilt, c.mounting_tilt_rad);
+      bias = std::max(bias, c.gyro_bias.norm());
+    }
+  }
+  EXPECT_EQ(m.max_mounting_tilt_rad, tilt);
+  EXPECT_EQ(m.max_gyro_bias_norm, bias);
+  EXPECT_EQ(s.derived.state_names, (std::vector<std::string>{"q1", "q2", "q1_rate", "q2_rate"}));
+  EXPECT_NE(m.BriefReport().find("DOUBLE_INVERTED_PENDULUM: 5 trial(s)"), std::string::npos);
 }
 
 TEST(DipEndToEnd, Cr10GainErrorOnDerivedStatesComparableToDirectNoise) {
