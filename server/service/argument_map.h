@@ -26,6 +26,14 @@ class ArgumentMap {
   ArgumentMap() = default;
   ArgumentMap(std::initializer_list<Rule> rules) : rules_(rules) {}
 
+  /// For adapters that already rethrow core errors with request paths
+  /// (several core calls per request): every argument is kept as it is.
+  static ArgumentMap PassThrough() {
+    ArgumentMap m;
+    m.pass_through_ = true;
+    return m;
+  }
+
   /// The request path for `core_argument`, or `fallback` when no rule
   /// matches (or the core named no argument).
   std::string ToRequestPath(std::string_view core_argument,
@@ -40,7 +48,9 @@ class ArgumentMap {
       }
       if (best == nullptr || p.size() > best->core_prefix.size()) best = &r;
     }
-    if (best == nullptr) return fallback;
+    if (best == nullptr) {
+      return pass_through_ && !core_argument.empty() ? std::string(core_argument) : fallback;
+    }
     return best->request_path +
            std::string(core_argument.substr(best->core_prefix.size())) +
            best->request_suffix;
@@ -48,6 +58,7 @@ class ArgumentMap {
 
  private:
   std::vector<Rule> rules_;
+  bool pass_through_ = false;
 };
 
 }  // namespace balance::server

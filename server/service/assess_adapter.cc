@@ -142,7 +142,8 @@ auto RunStage(const std::string& prefix, Stage&& stage) {
     for (const auto& [core, proto] :
          {std::pair<std::string, std::string>{"sample_period", "sample_period_s"},
           {"options.still", "still_window"},
-          {"options.fusion", "fusion_time_constant_s"}}) {
+          {"options.fusion", "fusion_time_constant_s"},
+          {"hip_height_m", "hip_height_m"}}) {
       if (path.rfind(core, 0) == 0) path = proto + path.substr(core.size());
     }
     const std::string ts = ".timestamps";
@@ -195,6 +196,7 @@ Eigen::MatrixXd Rows3(const google::protobuf::RepeatedField<double>& values) {
 imu::ImuRecording ToCore(const balance::v1::ImuRecording& r) {
   imu::ImuRecording out;
   out.sample_period = r.sample_period_s();
+  out.hip_height_m = r.hip_height_m();
   for (const auto& trial : r.trials()) {
     imu::ImuTrial& t = out.trials.emplace_back();
     for (const auto& s : trial.sensors()) {
@@ -231,6 +233,7 @@ imu::ImuRecording ToCore(const balance::v1::ImuRecording& r) {
                                                          s.timestamps_s_size());
       }
       if (s.magnetic_field_size() > 0) c.magnetic_field = Rows3(s.magnetic_field());
+      c.height_above_joint_m = s.height_above_joint_m();
     }
   }
   return out;
@@ -463,6 +466,7 @@ MethodSpec AssessBalanceMethod() {
       "AssessBalance", "core/imu + core/identification + core/control", "source",
       &Normalize, &Compute);
   m.decode_csv = &DecodeAssessCsv;
+  m.arguments = ArgumentMap::PassThrough();  // RunStage qualifies every core error
   return m;
 }
 

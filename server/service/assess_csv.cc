@@ -264,6 +264,10 @@ Status ReadSensor(const CsvTable& table, const QueryParams& params, const std::s
   sensor->set_placement(placement);
   sensor->set_up_axis(up);
   sensor->set_anterior_axis(anterior);
+  double height = 0;
+  s = ParseNumber(params, "height_above_joint_m" + suffix, &height);
+  if (!s.ok()) return s;
+  sensor->set_height_above_joint_m(height);
   const size_t n = values[0].size();
   sensor->mutable_acceleration()->Reserve(static_cast<int>(3 * n));
   sensor->mutable_angular_rate()->Reserve(static_cast<int>(3 * n));
@@ -286,6 +290,10 @@ Status ReadImu(const CsvTable& table, const QueryParams& params, AssessBalanceRe
                                 "is required (or a preamble line 'frequency: N Hz')");
   }
   imu->set_sample_period_s(period);
+  double hip = 0;
+  s = ParseNumber(params, "hip_height_m", &hip);
+  if (!s.ok()) return s;
+  imu->set_hip_height_m(hip);
   auto* trial = imu->add_trials();
   std::vector<double> times;
   s = ReadSensor(table, params, "", trial->add_sensors(), &times);

@@ -32,8 +32,9 @@ constexpr char kRoute[] = "/v1:assessBalance";
 std::filesystem::path SharedData() { return BALANCE_ID_SHARED_DATA; }
 
 void AddSensor(const imu::ImuSensorRecording& s, balance::v1::SensorPlacement placement,
-               balance::v1::ImuSensor* out) {
+               double height, balance::v1::ImuSensor* out) {
   out->set_placement(placement);
+  out->set_height_above_joint_m(height);
   out->set_acceleration_unit(balance::v1::ACCELERATION_UNIT_METERS_PER_SECOND_SQUARED);
   out->set_angular_rate_unit(balance::v1::ANGULAR_RATE_UNIT_RADIANS_PER_SECOND);
   for (Eigen::Index t = 0; t < s.acceleration.rows(); ++t) {
@@ -79,11 +80,16 @@ const DipRecording& Dip() {
       auto* trial = rec->add_trials();
       AddSensor(imu::SynthesizeImu(r.truth[i], o.dt, imu::PendulumKind::kDouble,
                                    Spec(imu::SensorPlacement::kShank, 0, 300 + i)),
-                balance::v1::SENSOR_PLACEMENT_SHANK, trial->add_sensors());
+                balance::v1::SENSOR_PLACEMENT_SHANK, 0.30, trial->add_sensors());
       AddSensor(imu::SynthesizeImu(r.truth[i], o.dt, imu::PendulumKind::kDouble,
                                    Spec(imu::SensorPlacement::kTrunk, 1, 400 + i)),
-                balance::v1::SENSOR_PLACEMENT_TRUNK, trial->add_sensors());
+                balance::v1::SENSOR_PLACEMENT_TRUNK, 0.30, trial->add_sensors());
     }
+    // The simulated body sways far more than a person standing quietly
+    // (trunk |a| SD ~1.5 m/s^2), so the whole-trial window is not "still";
+    // it is still the right reference (the mean posture).
+    rec->mutable_still_window()->set_allow_not_still(true);
+    rec->set_hip_height_m(r.paper.parameters.l1);
     r.request.set_return_states(true);
     return r;
   }();
