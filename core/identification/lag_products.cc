@@ -1,121 +1,260 @@
 #include "core/identification/lag_products.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 #include "core/common/check.h"
 
 namespace balance::identification {
 namespace {
 
-// One SIMD "vector" of kLanes consecutive samples of a channel. GCC vector
-// extensions compile to SSE2 in the default clone and to AVX2/AVX-512 in the
-// clones below, so one source serves every x86-64 machine.
-constexpr int kLanes = 8;
-typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+// Register-blocked kernel, one source for every x86-64 instruction set.
+//
+// A tile accumulates S(k)(a, b) for kA channels a, kK lags k and one channel
+// b: per step of W samples it loads kA "current" vectors z_a[t..t+W) and kK
+// "lagged" vectors z_b[t-k..t-k+W) and does kA * kK multiply-adds. The tile
+// must keep its kA * kK accumulators, the kK lagged vectors and the current
+// vector (plus, without FMA, one product temporary) in vector registers, so
+// its shape depends on the register file of each instruction set:
+//
+//   clone     W  registers  tile   live vectors
+//   baseline  2  16 xmm     4 x 2  8 + 2 + 1 + 1 (mul, add: no FMA) = 12
+//   avx2      4  16 ymm     4 x 3  12 + 3 + 1 = 16
+//   avx512    8  32 zmm     4 x 6  24 + 6 + 1 = 31
+//
+// A tile shaped for 32 registers in a 16-register clone spills accumulators
+// to the stack every step and runs at load/store speed (measured: slower
+// than one GEMM per lag). In the generated code the AVX2 and AVX-512 inner
+// loops touch no stack (objdump -d of lag_products.cc.o); the SSE2 one,
+// with two-operand mulpd, keeps every accumulator in registers but
+// round-trips one operand copy through the stack (GCC 12).
 
-inline Lanes Load(const double* p) {
-  Lanes v;
-  std::memcpy(&v, p, sizeof(v));  // unaligned load: shifted views of a column
+template <int W>
+struct Simd {
+  typedef double Vector __attribute__((vector_size(W * sizeof(double))));
+};
+
+template <int W>
+inline typename Simd<W>::Vector Load(const double* p) {
+  typename Simd<W>::Vector v;
+  std::memcpy(&v, p, sizeof(v));  // unaligned: shifted views of a column
   return v;
 }
 
-inline double Sum(const Lanes& v) {
+template <int W>
+inline double Sum(const typename Simd<W>::Vector& v) {
   double s = 0.0;
-  for (int j = 0; j < kLanes; ++j) s += v[j];
+  for (int j = 0; j < W; ++j) s += v[j];
   return s;
 }
 
-// Accumulates S(k)(a, b) for a in [a0, a0+kA), k in [k0, k0+kK) and one b:
-// per step kA + kK loads feed kA * kK fused multiply-adds held in registers.
-// `z` is column-major N x n (column c starts at z + c * n_samples).
-template <int kA, int kK>
-void Tile(const double* z, Eigen::Index n_samples, Eigen::Index n_channels,
-          int a0, int b, int k0, double* out) {
-  const double* zb = z + b * n_samples;
-  const int k_last = k0 + kK - 1;
-  Lanes acc[kA][kK];
+// Column-major N x n input and the n x n(max_lag+1) output [S(0) ... S(L)].
+struct Problem {
+  const double* z;
+  Eigen::Index n_samples;
+  Eigen::Index n_channels;
+  double* out;
+
+  const double* Column(Eigen::Index c) const { return z + c * n_samples; }
+  double& Out(int lag, Eigen::Index a, Eigen::Index b) const {
+    return out[(static_cast<Eigen::Index>(lag) * n_channels + b) * n_channels +
+               a];
+  }
+};
+
+// Adds sum_{u in [begin, end)} z_a[u] z_b[u - k] to S(k)(a, b) for the tile's
+// channels a0..a0+kA-1 and lags k0..k0+kK-1. Requires begin >= k0 + kK - 1 so
+// that every lagged index is >= 0.
+template <int W, int kA, int kK>
+inline void Tile(const Problem& p, int a0, int b, int k0, Eigen::Index begin,
+                 Eigen::Index end) {
+  using Vector = typename Simd<W>::Vector;
+  const double* zb = p.Column(b);
+  Vector acc[kA][kK];
   for (int a = 0; a < kA; ++a)
-    for (int k = 0; k < kK; ++k) acc[a][k] = Lanes{};
-  Eigen::Index t = k_last;  // every lag of the tile is defined from here on
-  for (; t + kLanes <= n_samples; t += kLanes) {
-    Lanes lagged[kK];
-    for (int k = 0; k < kK; ++k) lagged[k] = Load(zb + t - (k0 + k));
+    for (int k = 0; k < kK; ++k) acc[a][k] = Vector{};
+  Eigen::Index t = begin;
+  for (; t + W <= end; t += W) {
+    Vector lagged[kK];
+    for (int k = 0; k < kK; ++k) lagged[k] = Load<W>(zb + t - (k0 + k));
     for (int a = 0; a < kA; ++a) {
-      const Lanes current = Load(z + (a0 + a) * n_samples + t);
+      const Vector current = Load<W>(p.Column(a0 + a) + t);
       for (int k = 0; k < kK; ++k) acc[a][k] += current * lagged[k];
     }
   }
   for (int a = 0; a < kA; ++a) {
-    const double* za = z + (a0 + a) * n_samples;
+    const double* za = p.Column(a0 + a);
     for (int k = 0; k < kK; ++k) {
       const int lag = k0 + k;
-      double s = Sum(acc[a][k]);
-      for (Eigen::Index u = t; u < n_samples; ++u) s += za[u] * zb[u - lag];
-      for (Eigen::Index u = lag; u < k_last; ++u) s += za[u] * zb[u - lag];
-      out[(static_cast<Eigen::Index>(lag) * n_channels + b) * n_channels +
-          a0 + a] = s;
+      double s = Sum<W>(acc[a][k]);
+      for (Eigen::Index u = t; u < end; ++u) s += za[u] * zb[u - lag];
+      p.Out(lag, a0 + a, b) += s;
     }
   }
 }
 
-template <int kA>
-void TileLags(const double* z, Eigen::Index n, Eigen::Index c, int a0, int b,
-              int k0, int lags, double* out) {
-  switch (lags) {
-    case 1: Tile<kA, 1>(z, n, c, a0, b, k0, out); break;
-    case 2: Tile<kA, 2>(z, n, c, a0, b, k0, out); break;
-    case 3: Tile<kA, 3>(z, n, c, a0, b, k0, out); break;
-    default: Tile<kA, 4>(z, n, c, a0, b, k0, out); break;
+// Picks the tile for the remaining lags (< kK) at compile time.
+template <int W, int kA, int kK>
+inline void TileLags(const Problem& p, int a0, int b, int k0, int lags,
+                     Eigen::Index begin, Eigen::Index end) {
+  if constexpr (kK > 1) {
+    if (lags < kK) return TileLags<W, kA, kK - 1>(p, a0, b, k0, lags, begin, end);
   }
+  Tile<W, kA, kK>(p, a0, b, k0, begin, end);
 }
 
-// Function multi-versioning: the loader picks the best clone for the CPU.
-// flatten: inline the Tile templates into every clone so they are compiled
-// for the clone's instruction set too (otherwise they stay SSE2).
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"),
-               flatten))
-void LagProductKernel(const double* z, Eigen::Index n_samples,
-                      Eigen::Index n_channels, int max_lag, double* out) {
-  // 4 channels x 4 lags = 16 accumulators (+ 4 + 4 loaded vectors) fit the
-  // 32 AVX-512 registers; measured 2.5x faster than 4 x 3 tiles, which left
-  // the FMA units idle (see docs/identification.md).
-  constexpr int kLagTile = 4;
-  const int channels = static_cast<int>(n_channels);
-  for (int b = 0; b < channels; ++b) {
-    for (int k0 = 0; k0 <= max_lag; k0 += kLagTile) {
-      const int lags = std::min(kLagTile, max_lag + 1 - k0);
-      int a0 = 0;
-      for (; a0 + 4 <= channels; a0 += 4)
-        TileLags<4>(z, n_samples, n_channels, a0, b, k0, lags, out);
-      switch (channels - a0) {
-        case 3: TileLags<3>(z, n_samples, n_channels, a0, b, k0, lags, out); break;
-        case 2: TileLags<2>(z, n_samples, n_channels, a0, b, k0, lags, out); break;
-        case 1: TileLags<1>(z, n_samples, n_channels, a0, b, k0, lags, out); break;
-        default: break;
+template <int W, int kA, int kK>
+inline void TileChannels(const Problem& p, int a0, int channels, int b, int k0,
+                         int lags, Eigen::Index begin, Eigen::Index end) {
+  if constexpr (kA > 1) {
+    if (channels < kA) {
+      return TileChannels<W, kA - 1, kK>(p, a0, channels, b, k0, lags, begin,
+                                         end);
+    }
+  }
+  TileLags<W, kA, kK>(p, a0, b, k0, lags, begin, end);
+}
+
+// Samples per cache block: the block of all channels (plus max_lag samples
+// of history) stays in the 32 kB L1 data cache while every (b, lag tile,
+// channel tile) pass reads it, instead of streaming the whole trial from L2
+// once per pass.
+constexpr Eigen::Index kBlockBytes = 16 * 1024;
+
+template <int W, int kA, int kK>
+inline void Kernel(const Problem& p, int max_lag) {
+  std::fill(p.out, p.out + p.n_channels * p.n_channels * (max_lag + 1), 0.0);
+  const int channels = static_cast<int>(p.n_channels);
+  // The first max_lag products of each lag would need negative lagged
+  // indices in a tile; they are summed here once, scalar.
+  for (int k = 0; k <= max_lag; ++k)
+    for (int b = 0; b < channels; ++b)
+      for (int a = 0; a < channels; ++a) {
+        const double* za = p.Column(a);
+        const double* zb = p.Column(b);
+        double s = 0.0;
+        for (Eigen::Index u = k; u < max_lag; ++u) s += za[u] * zb[u - k];
+        p.Out(k, a, b) = s;
+      }
+  const Eigen::Index block = std::max<Eigen::Index>(
+      8 * W, kBlockBytes / (sizeof(double) * p.n_channels) / W * W);
+  for (Eigen::Index begin = max_lag; begin < p.n_samples; begin += block) {
+    const Eigen::Index end = std::min(p.n_samples, begin + block);
+    for (int b = 0; b < channels; ++b) {
+      for (int k0 = 0; k0 <= max_lag; k0 += kK) {
+        const int lags = std::min(kK, max_lag + 1 - k0);
+        for (int a0 = 0; a0 < channels; a0 += kA) {
+          TileChannels<W, kA, kK>(p, a0, std::min(kA, channels - a0), b, k0,
+                                  lags, begin, end);
+        }
       }
     }
   }
 }
 
+// One function per instruction set; flatten inlines the templates so that
+// they are compiled for the function's target too.
+__attribute__((flatten)) void KernelBaseline(const Problem& p, int max_lag) {
+  Kernel<2, 4, 2>(p, max_lag);
+}
+
+__attribute__((target("avx2,fma"), flatten)) void KernelAvx2(const Problem& p,
+                                                             int max_lag) {
+  Kernel<4, 4, 3>(p, max_lag);
+}
+
+__attribute__((target("avx512f"), flatten)) void KernelAvx512(
+    const Problem& p, int max_lag) {
+  Kernel<8, 4, 6>(p, max_lag);
+}
+
+bool Supported(LagProductIsa isa) {
+  switch (isa) {
+    case LagProductIsa::kBaseline: return true;
+    case LagProductIsa::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case LagProductIsa::kAvx512: return __builtin_cpu_supports("avx512f");
+  }
+  return false;
+}
+
+LagProductIsa BestSupported() {
+  if (Supported(LagProductIsa::kAvx512)) return LagProductIsa::kAvx512;
+  if (Supported(LagProductIsa::kAvx2)) return LagProductIsa::kAvx2;
+  return LagProductIsa::kBaseline;
+}
+
+LagProductIsa ChooseIsa() {
+  const char* forced = std::getenv("BALANCE_ID_ISA");
+  if (forced != nullptr) {
+    for (LagProductIsa isa : {LagProductIsa::kBaseline, LagProductIsa::kAvx2,
+                              LagProductIsa::kAvx512}) {
+      // A clone the CPU lacks would fault; the best supported one runs
+      // instead and LagProductActiveIsa() says which.
+      if (std::string_view(forced) == LagProductIsaName(isa) && Supported(isa))
+        return isa;
+    }
+  }
+  return BestSupported();
+}
+
 void CheckArguments(const char* function, Eigen::Index rows, int max_lag) {
-  Require(max_lag >= 0, function, "max_lag must be >= 0");
-  Require(rows > max_lag, function, "trial has ", rows,
+  Require(max_lag >= 0, function, Argument("max_lag"), "must be >= 0");
+  Require(rows > max_lag, function, Argument("trial"), "has ", rows,
           " samples; lag ", max_lag, " needs at least ", max_lag + 1);
 }
 
 }  // namespace
 
+const char* LagProductIsaName(LagProductIsa isa) {
+  switch (isa) {
+    case LagProductIsa::kBaseline: return "sse2";
+    case LagProductIsa::kAvx2: return "avx2";
+    case LagProductIsa::kAvx512: return "avx512";
+  }
+  return "unknown";
+}
+
+std::vector<LagProductIsa> LagProductSupportedIsas() {
+  std::vector<LagProductIsa> isas;
+  for (LagProductIsa isa : {LagProductIsa::kBaseline, LagProductIsa::kAvx2,
+                            LagProductIsa::kAvx512}) {
+    if (Supported(isa)) isas.push_back(isa);
+  }
+  return isas;
+}
+
+LagProductIsa LagProductActiveIsa() {
+  static const LagProductIsa active = ChooseIsa();
+  return active;
+}
+
 Eigen::MatrixXd LagProductSums(const Eigen::Ref<const Eigen::MatrixXd>& trial,
                                int max_lag) {
-  CheckArguments("LagProductSums", trial.rows(), max_lag);
+  return LagProductSums(trial, max_lag, LagProductActiveIsa());
+}
+
+Eigen::MatrixXd LagProductSums(const Eigen::Ref<const Eigen::MatrixXd>& trial,
+                               int max_lag, LagProductIsa isa) {
+  constexpr const char* kFunction = "LagProductSums";
+  CheckArguments(kFunction, trial.rows(), max_lag);
+  Require(Supported(isa), kFunction, Argument("isa"),
+          "is not supported by this CPU");
   const Eigen::Index n = trial.cols();
   Eigen::MatrixXd out(n, n * (max_lag + 1));
-  if (trial.outerStride() == trial.rows()) {
-    LagProductKernel(trial.data(), trial.rows(), n, max_lag, out.data());
-  } else {
-    const Eigen::MatrixXd contiguous = trial;
-    LagProductKernel(contiguous.data(), contiguous.rows(), n, max_lag,
-                     out.data());
+  Eigen::MatrixXd contiguous;
+  const double* z = trial.data();
+  if (trial.outerStride() != trial.rows()) {
+    contiguous = trial;
+    z = contiguous.data();
+  }
+  const Problem problem{z, trial.rows(), n, out.data()};
+  switch (isa) {
+    case LagProductIsa::kBaseline: KernelBaseline(problem, max_lag); break;
+    case LagProductIsa::kAvx2: KernelAvx2(problem, max_lag); break;
+    case LagProductIsa::kAvx512: KernelAvx512(problem, max_lag); break;
   }
   return out;
 }

@@ -9,3 +9,7 @@ bid_add_gtest(identification_tests
     uncertainty_test.cc
   LIBS bid_identification
   LABELS identification)
+bid_add_gtest(lag_products_isa_tests
+  SOURCES lag_products_isa_test.cc
+  LIBS bid_identification
+  LABELS identification)
