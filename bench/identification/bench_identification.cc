@@ -2,8 +2,13 @@
 // 90 s at 100 Hz, state [q1 q2 dq1 dq2]) against straightforward baselines
 // measured in the same run. Run on one core:
 //   taskset -c 0 ./bench_identification --benchmark_repetitions=5
-// Target (issue 2): CR(10) <= 0.5 ms; a numpy version takes ~5 ms.
+// Targets: BM_Cr10 at least 4x faster than BM_Cr10GemmPerLagBaseline and
+// 10x faster than numpy (bench/identification/numpy_cr.py), on AVX2 and on
+// AVX-512. The context lines name the CPU and the lag-product clone that
+// ran; BALANCE_ID_ISA=sse2|avx2 measures an older CPU's clone here.
+#include <fstream>
 #include <random>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -135,6 +140,20 @@ void BM_LagProductSums(benchmark::State& state) {
 }
 BENCHMARK(BM_LagProductSums)->Unit(benchmark::kMicrosecond);
 
+// The kernel alone, per clone this CPU supports (argument: LagProductIsa).
+void BM_LagProductSumsIsa(benchmark::State& state) {
+  const auto isa = static_cast<LagProductIsa>(state.range(0));
+  state.SetLabel(LagProductIsaName(isa));
+  const Eigen::MatrixXd& z = Data().trials[0];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(LagProductSums(z, kM + 1, isa).data());
+  }
+}
+BENCHMARK(BM_LagProductSumsIsa)->ArgName("isa")->Apply([](auto* b) {
+  for (LagProductIsa isa : LagProductSupportedIsas())
+    b->Arg(static_cast<int>(isa));
+})->Unit(benchmark::kMicrosecond);
+
 void BM_LagProductSumsNaive(benchmark::State& state) {
   const Eigen::MatrixXd& z = Data().trials[0];
   for (auto _ : state) {
@@ -178,7 +197,28 @@ void BM_MvarAic10(benchmark::State& state) {
 }
 BENCHMARK(BM_MvarAic10)->Unit(benchmark::kMicrosecond);
 
+std::string CpuModel() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      return line.substr(line.find(':') + 2);
+    }
+  }
+  return "unknown";
+}
+
 }  // namespace
 }  // namespace balance::identification
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  using namespace balance::identification;
+  benchmark::AddCustomContext("cpu_model", CpuModel());
+  benchmark::AddCustomContext("lag_product_isa",
+                              LagProductIsaName(LagProductActiveIsa()));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
