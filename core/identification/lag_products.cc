@@ -117,11 +117,12 @@ inline void TileChannels(const Problem& p, int a0, int channels, int b, int k0,
   TileLags<W, kA, kK>(p, a0, b, k0, lags, begin, end);
 }
 
-// Samples per cache block: the block of all channels (plus max_lag samples
-// of history) stays in the 32 kB L1 data cache while every (b, lag tile,
-// channel tile) pass reads it, instead of streaming the whole trial from L2
-// once per pass.
-constexpr Eigen::Index kBlockBytes = 16 * 1024;
+// Samples per cache block: the block of all channels stays in the L2
+// cache while every (b, lag tile, channel tile) pass reads it. Smaller,
+// L1-sized blocks (16 kB) measured 5% slower: the kernel is bound by FMA
+// throughput, not by L2 bandwidth, and each block adds a horizontal sum
+// per accumulator.
+constexpr Eigen::Index kBlockBytes = 256 * 1024;
 
 template <int W, int kA, int kK>
 inline void Kernel(const Problem& p, int max_lag) {

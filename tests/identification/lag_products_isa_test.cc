@@ -58,8 +58,8 @@ void ExpectWithinRoundingOfNaive(const Eigen::MatrixXd& z, int max_lag,
 TEST(LagProductIsa, EverySupportedCloneMatchesNaiveSums) {
   // Channel counts 1..9 cover every channel-tile remainder (tiles of 4),
   // max_lag 0..13 every lag-tile remainder (tiles of 2, 3, 6), and the row
-  // counts N shorter than one AVX-512 vector, not a multiple of any vector
-  // width, and longer than one cache block (16 kB of samples).
+  // counts N shorter than one AVX-512 vector and not a multiple of any
+  // vector width.
   for (LagProductIsa isa : LagProductSupportedIsas()) {
     for (int channels = 1; channels <= 9; ++channels) {
       for (int max_lag : {0, 1, 2, 3, 5, 6, 7, 11, 13}) {
@@ -69,6 +69,17 @@ TEST(LagProductIsa, EverySupportedCloneMatchesNaiveSums) {
               isa);
         }
       }
+    }
+  }
+}
+
+TEST(LagProductIsa, SumsCarryAcrossCacheBlocks) {
+  // The kernel walks the samples in blocks of 256 kB (32768 samples of one
+  // channel); these trials span two to four blocks, the last one partial.
+  for (LagProductIsa isa : LagProductSupportedIsas()) {
+    for (int channels : {1, 2, 5}) {
+      ExpectWithinRoundingOfNaive(RandomTrial(70001, channels, 0.3, channels),
+                                  4, isa);
     }
   }
 }
