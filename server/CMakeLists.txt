@@ -46,6 +46,7 @@ add_library(bid_server_transport STATIC
   transport/metrics.cc
   transport/json_reference.cc
   transport/json_fast.cc
+  transport/json_encode.cc
   transport/openapi.cc
   transport/grpc_transport.cc
   transport/rest_transport.cc)

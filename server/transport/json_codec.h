@@ -1,5 +1,7 @@
 // Canonical proto3 JSON <-> messages for the REST transport.
 //
+// Encoding: see EncodeJson below.
+//
 // Decoding has two paths that must agree (tests/e2e/json_codec_test.cc):
 //  * DecodeJsonFast: a schema-driven simdjson (On Demand) decoder that
 //    parses packed `repeated double` arrays at ~1 GB/s straight into the
@@ -33,7 +35,17 @@ inline Status DecodeJson(std::string_view body,
   return DecodeJsonFast(body, out);
 }
 
-/// Canonical proto3 JSON (lowerCamelCase names, defaults omitted).
-std::string EncodeJson(const google::protobuf::Message& message);
+/// Canonical proto3 JSON (lowerCamelCase names, defaults omitted), two
+/// encoders that must agree value for value (tests/e2e/json_codec_test.cc):
+///  * EncodeJsonFast: reflection walk writing shortest round-trip doubles
+///    with std::to_chars, packed `repeated double` straight from the field
+///    (json_encode.cc); well-known types, maps and bytes go to protobuf;
+///  * EncodeJsonReference: google::protobuf::util::MessageToJsonString.
+std::string EncodeJsonFast(const google::protobuf::Message& message);
+std::string EncodeJsonReference(const google::protobuf::Message& message);
+/// The REST encoder (fast path).
+inline std::string EncodeJson(const google::protobuf::Message& message) {
+  return EncodeJsonFast(message);
+}
 
 }  // namespace balance::server

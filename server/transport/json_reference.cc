@@ -21,7 +21,7 @@ Status DecodeJsonReference(std::string_view body,
   return Status::Ok();
 }
 
-std::string EncodeJson(const google::protobuf::Message& message) {
+std::string EncodeJsonReference(const google::protobuf::Message& message) {
   std::string out;
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = false;
