@@ -17,9 +17,10 @@ const std::string& Body() {
 }
 
 void BM_DecodeFast(benchmark::State& state) {
+  const std::string& body = Body();  // built outside the timed loop
   for (auto _ : state) {
     balance::v1::IdentifySystemRequest r;
-    auto s = balance::server::DecodeJsonFast(Body(), &r);
+    auto s = balance::server::DecodeJsonFast(body, &r);
     if (!s.ok()) state.SkipWithError(s.message().c_str());
     benchmark::DoNotOptimize(r);
   }
@@ -28,9 +29,10 @@ void BM_DecodeFast(benchmark::State& state) {
 BENCHMARK(BM_DecodeFast)->Unit(benchmark::kMillisecond);
 
 void BM_DecodeProtobufReference(benchmark::State& state) {
+  const std::string& body = Body();  // built outside the timed loop
   for (auto _ : state) {
     balance::v1::IdentifySystemRequest r;
-    auto s = balance::server::DecodeJsonReference(Body(), &r);
+    auto s = balance::server::DecodeJsonReference(body, &r);
     if (!s.ok()) state.SkipWithError(s.message().c_str());
     benchmark::DoNotOptimize(r);
   }
