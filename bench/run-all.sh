@@ -52,7 +52,9 @@ taskset -c "$CORE" "$PYTHON" bench/identification/numpy_cr.py > "$TMP/numpy.json
 
 while IFS= read -r bin; do
   [ "$bin" = "$ident" ] && continue
-  ldd "$bin" 2>/dev/null | grep -q libbenchmark || continue
+  # Google Benchmark binaries only (not through `grep -q`: with pipefail
+  # its early exit can fail the pipe when ldd gets SIGPIPE).
+  [[ "$(ldd "$bin" 2>/dev/null)" == *libbenchmark* ]] || continue
   run "other-$(basename "$bin")" "$bin" --benchmark_min_time="$MIN_TIME"
 done < <(find "$BUILD/bench" -type f -executable -not -path '*/CMakeFiles/*' | sort)
 
@@ -92,6 +94,8 @@ with open("/proc/cpuinfo") as f:
             cpu = line.split(":", 1)[1].strip()
             break
 flags = open("/proc/cpuinfo").read()
+mhz_match = re.search(r"cpu MHz\s*:\s*([0-9.]+)", flags)
+mhz = mhz_match.group(1) if mhz_match else "?"
 isa_flags = [x for x in ("sse2", "avx2", "fma", "avx512f") if re.search(rf"\b{x}\b", flags)]
 load_avg = open("/proc/loadavg").read().split()[:3]
 numpy = load(os.path.join(tmp, "numpy.json"))
@@ -123,6 +127,7 @@ pairs = [
     ("BM_Cr10/jackknife:1", "BM_Cr10GemmPerLagBaseline"),
     ("BM_LagProductSums", "BM_LagProductSumsNaive"),
 ]
+kernel_rates = []
 for path in sorted(glob.glob(os.path.join(tmp, "identification-*.json"))):
     doc = load(path)
     isa = doc["context"].get("lag_product_isa", "?")
@@ -142,10 +147,19 @@ for path in sorted(glob.glob(os.path.join(tmp, "identification-*.json"))):
             lines.append(f"| {isa} | {name} ({label} kernel, one trial) | {fmt(us)} | "
                          f"BM_LagProductSumsNaive | {fmt(fig['BM_LagProductSumsNaive'])} | "
                          f"{fig['BM_LagProductSumsNaive'] / us:.1f}x |")
+    # One trial: 4 x 4 channel pairs x 12 lags x ~9000 samples of
+    # multiply-adds; against the clock this shows how close a clone runs
+    # to the FMA units' peak.
+    if "BM_LagProductSums" in fig:
+        madds = 16 * 12 * (9000 - 5.5)
+        kernel_rates.append(f"{isa}: {madds / fig['BM_LagProductSums'] / 1e3:.2f} G multiply-adds/s")
     used = {p for pair in pairs for p in pair} | {n for n in fig if "Isa" in n}
     for name, us in sorted(fig.items()):
         if name not in used:
             lines.append(f"| {isa} | {name} | {fmt(us)} | - | - | - |")
+
+lines += ["", "Lag-product kernel (BM_LagProductSums, one trial): " + "; ".join(kernel_rates)
+          + f" (clock: {mhz} MHz nominal)."]
 
 def baseline_for(name, names):
     """The same-binary baseline whose name shares the longest stem."""
