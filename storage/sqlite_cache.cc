@@ -2,72 +2,69 @@
 //
 // One row per key: the serialized response, its SHA-256 (SQLite does not
 // checksum pages, so a damaged value would otherwise be served as a hit),
-// the bytes it is charged, and created/used times. A `totals` row kept by
-// triggers gives the charged size without scanning, so the size cap is
-// enforced inside the same write transaction by deleting the least recently
-// used rows first. WAL mode lets readers in other processes proceed while
-// one writes; every write waits at most busy_timeout_ms for a lock.
+// the bytes it is charged, and created/used times (schema in
+// sqlite_schema.cc, writes in sqlite_writer.cc).
+//
+// Connections (WAL mode): an "anchor" connection per opening of the file
+// sets it up and keeps the WAL and shared-memory index alive; a pool of up
+// to max_readers read-only connections serves Get, each in its own WAL
+// snapshot, so a hit never waits for a write, in this process or another;
+// one write connection belongs to the background writer thread, which takes
+// batches from the WriteQueue (values, deferred LRU re-stamps, TTL purges)
+// and applies each in one transaction. Put only copies the value into the
+// bounded queue; Get looks in the queue first (read-your-writes).
 //
 // Failure policy (the server must keep answering):
 //   - open failed / locked at start / newer schema: pass-through, retried
 //     every reopen_interval_ms;
-//   - SQLITE_FULL on a write: evict harder and retry once, else Put fails;
+//   - SQLITE_FULL on a write: evict harder and retry once, else the value
+//     is not stored;
 //   - SQLITE_CORRUPT / SQLITE_NOTADB / digest mismatch: the file (and its
 //     WAL) is renamed to <path>.corrupt-<UTC time> and a fresh one created;
 //   - the file replaced underneath us (another process recovered it): reopen.
-#include <sys/stat.h>
-
+// Each opening of the file is a "generation"; pooled readers and the writer
+// reconnect when theirs is stale.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
-#include <ctime>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
+#include "storage/cache_file.h"
 #include "storage/result_cache.h"
 #include "storage/sha256.h"
 #include "storage/sqlite_connection.h"
+#include "storage/sqlite_reader.h"
+#include "storage/sqlite_schema.h"
+#include "storage/sqlite_writer.h"
+#include "storage/write_queue.h"
 
 namespace balance::storage {
 namespace {
 
+using internal::CacheReader;
+using internal::CacheWriter;
 using internal::Connection;
 using internal::DescribeSqliteError;
+using internal::FileIdentity;
+using internal::IdentityOf;
 using internal::IsCorruption;
-using internal::Statement;
+using internal::PendingValue;
+using internal::RowToWrite;
+using internal::StoredRow;
+using internal::WriteBatch;
+using internal::WriteQueue;
 
-constexpr int64_t kSchemaVersion = 1;
-
-// Version 1 schema. `size` is what the row is charged against max_bytes.
-constexpr const char* kCreateSchema = R"sql(
-CREATE TABLE IF NOT EXISTS entries(
-  id INTEGER PRIMARY KEY,
-  key TEXT NOT NULL UNIQUE,
-  value BLOB NOT NULL,
-  digest BLOB NOT NULL,
-  size INTEGER NOT NULL,
-  created_ms INTEGER NOT NULL,
-  used_ms INTEGER NOT NULL);
-CREATE INDEX IF NOT EXISTS entries_by_use ON entries(used_ms, id);
-CREATE INDEX IF NOT EXISTS entries_by_age ON entries(created_ms);
-CREATE TABLE IF NOT EXISTS totals(
-  id INTEGER PRIMARY KEY CHECK (id = 0),
-  bytes INTEGER NOT NULL,
-  entries INTEGER NOT NULL);
-INSERT OR IGNORE INTO totals(id, bytes, entries) VALUES (0, 0, 0);
-CREATE TRIGGER IF NOT EXISTS entries_insert AFTER INSERT ON entries BEGIN
-  UPDATE totals SET bytes = bytes + NEW.size, entries = entries + 1 WHERE id = 0;
-END;
-CREATE TRIGGER IF NOT EXISTS entries_delete AFTER DELETE ON entries BEGIN
-  UPDATE totals SET bytes = bytes - OLD.size, entries = entries - 1 WHERE id = 0;
-END;
-CREATE TRIGGER IF NOT EXISTS entries_resize AFTER UPDATE OF size ON entries BEGIN
-  UPDATE totals SET bytes = bytes - OLD.size + NEW.size WHERE id = 0;
-END;
-PRAGMA user_version = 1;
-)sql";
+// One transaction carries at most this many value bytes, so another
+// process's writer waits at most one such transaction (~30 ms here).
+constexpr size_t kMaxBatchBytes = size_t{8} << 20;
+// Distinct keys waiting for an LRU re-stamp; more are dropped.
+constexpr size_t kMaxTouches = 4096;
 
 int64_t SystemNowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -75,85 +72,103 @@ int64_t SystemNowMs() {
       .count();
 }
 
-// "20261213T063000Z" for a time in ms since the epoch.
-std::string UtcStamp(int64_t ms) {
-  const std::time_t seconds = static_cast<std::time_t>(ms / 1000);
-  std::tm parts{};
-  gmtime_r(&seconds, &parts);
-  char buffer[32];
-  std::strftime(buffer, sizeof(buffer), "%Y%m%dT%H%M%SZ", &parts);
-  return buffer;
+bool DigestMatches(const std::string& value, const std::string& digest) {
+  const Sha256Digest actual = Sha256(value);
+  return digest.size() == actual.size() &&
+         std::equal(actual.begin(), actual.end(),
+                    reinterpret_cast<const uint8_t*>(digest.data()));
 }
 
-struct FileIdentity {
-  dev_t device = 0;
-  ino_t inode = 0;
-  bool valid = false;
-  bool operator==(const FileIdentity& other) const {
-    return valid == other.valid && device == other.device &&
-           inode == other.inode;
-  }
-};
-
-FileIdentity IdentityOf(const std::string& path) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) return {};
-  return {info.st_dev, info.st_ino, true};
+int64_t Charged(const PendingValue& value) {
+  return static_cast<int64_t>(value.charged_bytes()) +
+         SqliteCacheOptions::kRowOverheadBytes;
 }
 
 class SqliteResultCache final : public ResultCache {
  public:
   explicit SqliteResultCache(SqliteCacheOptions options)
-      : options_(std::move(options)) {
+      : options_(std::move(options)),
+        queue_(static_cast<size_t>(std::max<int64_t>(options_.max_queue_bytes, 0)),
+               kMaxBatchBytes, kMaxTouches),
+        writer_(options_) {
     std::string error;
     if (!options_.IsValid(&error)) {
       invalid_options_ = true;
       MarkFailure(error, /*count_error=*/true);
       return;
     }
-    std::lock_guard<std::mutex> lock(mu_);
-    EnsureOpenLocked();
+    {
+      std::lock_guard<std::mutex> lock(open_mu_);
+      OpenLocked();
+    }
+    writer_thread_ = std::thread([this] { WriterLoop(); });
   }
 
   ~SqliteResultCache() override {
-    std::lock_guard<std::mutex> lock(mu_);
-    CloseLocked();
+    queue_.Stop();  // the writer drains what is queued, then exits
+    if (writer_thread_.joinable()) writer_thread_.join();
+    std::lock_guard<std::mutex> lock(open_mu_);
+    CloseIdleReaders();
+    CloseAnchorLocked();
   }
 
   std::optional<std::string> Get(const std::string& key) override {
     try {
-      std::lock_guard<std::mutex> lock(mu_);
-      std::optional<std::string> value = GetLocked(key);
-      if (value) {
-        ++hits_;
-      } else {
-        ++misses_;
-      }
+      std::optional<std::string> value = Lookup(key);
+      (value ? hits_ : misses_).fetch_add(1, std::memory_order_relaxed);
       return value;
     } catch (...) {  // bad_alloc; never let it reach the request path
+      misses_.fetch_add(1, std::memory_order_relaxed);
       return std::nullopt;
     }
   }
 
   bool Put(const std::string& key, std::string_view value) override {
     try {
-      std::lock_guard<std::mutex> lock(mu_);
-      const bool stored = PutLocked(key, value);
-      if (stored) ++writes_;
-      return stored;
+      if (invalid_options_) return false;
+      uint64_t generation = 0;
+      if (!EnsureOpen(&generation, /*wait=*/false)) return false;
+      if (read_only_.load(std::memory_order_acquire)) {
+        if (!options_.read_only) errors_.fetch_add(1, std::memory_order_relaxed);
+        return false;
+      }
+      const int64_t charged = static_cast<int64_t>(key.size() + value.size()) +
+                              SqliteCacheOptions::kRowOverheadBytes;
+      if (key.empty() || charged > options_.max_bytes) return false;
+      switch (queue_.Push(key, value, NowMs())) {
+        case WriteQueue::PushResult::kQueued:
+          return true;
+        case WriteQueue::PushResult::kFull:
+          dropped_.fetch_add(1, std::memory_order_relaxed);
+          MarkFailure("write queue full (" +
+                          std::to_string(options_.max_queue_bytes) +
+                          " bytes waiting); result dropped",
+                      /*count_error=*/false);
+          return false;
+        case WriteQueue::PushResult::kStopped:
+          return false;
+      }
+      return false;
     } catch (...) {
       return false;
     }
   }
 
+  bool Flush() override {
+    if (invalid_options_) return true;  // nothing was ever accepted
+    return queue_.Flush();
+  }
+
   CacheStats Stats() const override {
-    std::lock_guard<std::mutex> lock(mu_);
     CacheStats stats;
-    stats.hits = hits_;
-    stats.misses = misses_;
-    stats.writes = writes_;
-    stats.evictions = evictions_;
-    stats.errors = errors_;
+    stats.hits = hits_.load(std::memory_order_relaxed);
+    stats.misses = misses_.load(std::memory_order_relaxed);
+    stats.writes = writes_.load(std::memory_order_relaxed);
+    stats.evictions = evictions_.load(std::memory_order_relaxed);
+    stats.errors = errors_.load(std::memory_order_relaxed);
+    stats.dropped = dropped_.load(std::memory_order_relaxed);
+    stats.queued_bytes = queue_.queued_bytes();
+    std::lock_guard<std::mutex> lock(status_mu_);
     stats.degraded = degraded_;
     stats.status = degraded_ ? "degraded: " + warning_ : "ok";
     return stats;
@@ -165,50 +180,173 @@ class SqliteResultCache final : public ResultCache {
   }
 
   void MarkFailure(const std::string& warning, bool count_error) {
+    if (count_error) errors_.fetch_add(1, std::memory_order_relaxed);
+    std::lock_guard<std::mutex> lock(status_mu_);
     degraded_ = true;
     warning_ = warning;
-    if (count_error) ++errors_;
   }
 
   void MarkHealthy() {
-    if (!read_only_) degraded_ = false;
+    if (read_only_.load(std::memory_order_acquire)) return;
+    std::lock_guard<std::mutex> lock(status_mu_);
+    degraded_ = false;
   }
 
-  // ---- connection lifecycle ------------------------------------------------
+  // ---- reads (any thread; never wait for a write) --------------------------
 
-  void CloseLocked() {
-    for (Statement* statement : AllStatements()) statement->Finalize();
-    connection_.Close();
-  }
-
-  std::vector<Statement*> AllStatements() {
-    return {&select_, &touch_, &delete_id_, &upsert_, &existing_size_,
-            &total_bytes_, &oldest_, &purge_expired_};
-  }
-
-  // Opens the file unless open already or the retry interval has not passed.
-  bool EnsureOpenLocked() {
-    if (invalid_options_) return false;
-    if (connection_.is_open()) {
-      // Another process may have moved a corrupt file aside and recreated
-      // it; keep using the shared file, not the renamed one.
-      if (!(IdentityOf(options_.path) == identity_)) {
-        CloseLocked();
-      } else {
-        return true;
-      }
-    }
+  std::optional<std::string> Lookup(const std::string& key) {
+    if (invalid_options_) return std::nullopt;
     const int64_t now = NowMs();
-    if (now < next_open_ms_) return false;
+    if (std::shared_ptr<PendingValue> pending = queue_.Pending(key)) {
+      const int64_t stamped = pending->used_ms.load(std::memory_order_relaxed);
+      pending->MarkUsed(now);
+      // The writer may already be writing it with the old stamp.
+      if (now - stamped >= options_.touch_interval_ms) queue_.Touch(key, now);
+      return pending->bytes;
+    }
+    uint64_t generation = 0;
+    if (!EnsureOpen(&generation, /*wait=*/false)) return std::nullopt;
+    int rc = SQLITE_OK;
+    std::unique_ptr<CacheReader> reader = AcquireReader(generation, &rc);
+    if (reader == nullptr) {
+      OnReadError(rc, generation);
+      return std::nullopt;
+    }
+    StoredRow row;
+    rc = reader->Lookup(key, &row);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+      DiscardReader(std::move(reader));
+      OnReadError(rc, generation);
+      return std::nullopt;
+    }
+    ReleaseReader(std::move(reader));
+    if (rc == SQLITE_DONE) return std::nullopt;
+    if (!DigestMatches(row.value, row.digest)) {
+      Recover("stored value does not match its SHA-256", generation);
+      return std::nullopt;
+    }
+    const bool writable = !read_only_.load(std::memory_order_acquire);
+    if (options_.ttl_seconds > 0 &&
+        now - row.created_ms >= options_.ttl_seconds * 1000) {
+      if (writable) queue_.RequestPurge();
+      return std::nullopt;
+    }
+    // LRU bookkeeping is deferred to the writer, and a hot entry is
+    // re-stamped at most once per touch_interval_ms.
+    if (writable && now - row.used_ms >= options_.touch_interval_ms) {
+      queue_.Touch(key, now);
+    }
+    return std::move(row.value);
+  }
+
+  void OnReadError(int rc, uint64_t generation) {
+    if (IsCorruption(rc)) {
+      Recover(DescribeSqliteError(rc), generation);
+    } else if ((rc & 0xFF) != SQLITE_BUSY && (rc & 0xFF) != SQLITE_LOCKED) {
+      // A lock that would make a read wait is a miss, not a failure.
+      MarkFailure("read failed: " + DescribeSqliteError(rc), /*count_error=*/true);
+    }
+  }
+
+  std::unique_ptr<CacheReader> AcquireReader(uint64_t generation, int* rc) {
+    {
+      std::unique_lock<std::mutex> lock(pool_mu_);
+      for (;;) {
+        while (!idle_.empty()) {
+          std::unique_ptr<CacheReader> reader = std::move(idle_.back());
+          idle_.pop_back();
+          if (reader->generation == generation) return reader;
+          --readers_open_;  // from before a reopen of the file
+        }
+        if (readers_open_ < options_.max_readers) break;
+        pool_cv_.wait(lock);  // waits for another read, never for a write
+      }
+      ++readers_open_;
+    }
+    auto reader = std::make_unique<CacheReader>();
+    *rc = reader->Open(options_.path);
+    if (*rc != SQLITE_OK) {
+      DiscardReader(std::move(reader));
+      return nullptr;
+    }
+    reader->generation = generation;
+    return reader;
+  }
+
+  void ReleaseReader(std::unique_ptr<CacheReader> reader) {
+    std::lock_guard<std::mutex> lock(pool_mu_);
+    if (open_.load(std::memory_order_acquire) &&
+        reader->generation == generation_.load(std::memory_order_acquire)) {
+      idle_.push_back(std::move(reader));
+    } else {
+      --readers_open_;
+    }
+    pool_cv_.notify_one();
+  }
+
+  void DiscardReader(std::unique_ptr<CacheReader> reader) {
+    reader.reset();
+    std::lock_guard<std::mutex> lock(pool_mu_);
+    --readers_open_;
+    pool_cv_.notify_one();
+  }
+
+  void CloseIdleReaders() {
+    std::lock_guard<std::mutex> lock(pool_mu_);
+    readers_open_ -= static_cast<int>(idle_.size());
+    idle_.clear();
+    pool_cv_.notify_all();
+  }
+
+  // ---- opening and recovery (rare; under open_mu_) --------------------------
+
+  // True with the current generation when the file is open and still the
+  // one at options_.path. Reopens when it was replaced or the retry
+  // interval has passed; without `wait`, gives up if another thread is
+  // opening it right now (the request path never queues behind an open).
+  bool EnsureOpen(uint64_t* generation, bool wait) {
+    if (invalid_options_) return false;
+    if (open_.load(std::memory_order_acquire) && StillOpened()) {
+      *generation = generation_.load(std::memory_order_acquire);
+      return true;
+    }
+    std::unique_lock<std::mutex> lock(open_mu_, std::defer_lock);
+    if (wait) {
+      lock.lock();
+    } else if (!lock.try_lock()) {
+      return false;
+    }
+    if (open_.load() && StillOpened()) {
+      *generation = generation_.load();
+      return true;
+    }
+    // Another process may have moved a corrupt file aside and recreated it,
+    // or an operator deleted it: follow the path, not the old inode.
+    if (open_.load()) CloseGenerationLocked();
+    if (NowMs() < next_open_ms_ || !OpenLocked()) return false;
+    *generation = generation_.load();
+    return true;
+  }
+
+  bool StillOpened() const {
+    const FileIdentity now = IdentityOf(options_.path);
+    return now.valid &&
+           static_cast<uint64_t>(now.device) ==
+               opened_device_.load(std::memory_order_relaxed) &&
+           static_cast<uint64_t>(now.inode) ==
+               opened_inode_.load(std::memory_order_relaxed);
+  }
+
+  bool OpenLocked() {
     std::string error;
     int rc = TryOpenLocked(&error);
-    if (rc != SQLITE_OK && IsCorruption(rc)) {
+    if (rc != SQLITE_OK && IsCorruption(rc) && !options_.read_only) {
       MoveAsideLocked(error);
       rc = TryOpenLocked(&error);
     }
     if (rc != SQLITE_OK) {
-      CloseLocked();
-      next_open_ms_ = now + options_.reopen_interval_ms;
+      CloseAnchorLocked();
+      next_open_ms_ = NowMs() + options_.reopen_interval_ms;
       MarkFailure("cannot open cache " + options_.path + ": " + error +
                       "; serving uncached",
                   /*count_error=*/true);
@@ -218,10 +356,9 @@ class SqliteResultCache final : public ResultCache {
   }
 
   int TryOpenLocked(std::string* error) {
-    CloseLocked();
-    read_only_ = false;
+    CloseAnchorLocked();
     const std::filesystem::path path(options_.path);
-    if (path.has_parent_path()) {
+    if (!options_.read_only && path.has_parent_path()) {
       std::error_code ec;
       std::filesystem::create_directories(path.parent_path(), ec);
       if (ec) {
@@ -229,341 +366,187 @@ class SqliteResultCache final : public ResultCache {
         return SQLITE_CANTOPEN;
       }
     }
-    int rc = connection_.Open(options_.path);
+    int rc = anchor_.Open(options_.path, options_.read_only
+                                             ? Connection::Mode::kReadOnly
+                                             : Connection::Mode::kReadWriteCreate);
     if (rc != SQLITE_OK) {
       *error = DescribeSqliteError(rc);
       return rc;
     }
-    connection_.SetBusyTimeout(options_.busy_timeout_ms);
-    // The first statement reads the header: garbage gives SQLITE_NOTADB here.
-    rc = connection_.Exec(
-        "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"
-        " PRAGMA journal_size_limit=16777216;");
-    if (rc != SQLITE_OK) {
-      *error = DescribeSqliteError(rc);
-      return rc;
-    }
-    if (options_.max_page_count > 0) {
-      const std::string pragma = "PRAGMA max_page_count=" +
-                                 std::to_string(options_.max_page_count) + ";";
-      connection_.Exec(pragma.c_str());
-    }
-    read_only_ = connection_.IsReadOnly();
-    rc = InitSchemaLocked(error);
+    bool read_only = false;
+    rc = internal::PrepareCacheFile(anchor_, options_, &read_only, error);
     if (rc != SQLITE_OK) return rc;
-    rc = PrepareLocked();
-    if (rc != SQLITE_OK) {
-      *error = DescribeSqliteError(rc);
-      return rc;
-    }
     identity_ = IdentityOf(options_.path);
-    if (read_only_) {
+    opened_device_.store(static_cast<uint64_t>(identity_.device));
+    opened_inode_.store(static_cast<uint64_t>(identity_.inode));
+    read_only_.store(read_only, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    open_.store(true, std::memory_order_release);
+    if (read_only) {
       MarkFailure("cache file " + options_.path +
                       " is read-only; serving cached results without storing",
-                  /*count_error=*/true);
+                  /*count_error=*/!options_.read_only);
     }
     // A previous warning (e.g. "moved aside") stays visible until a write
-    // succeeds on the new connection.
+    // succeeds on the new file.
     return SQLITE_OK;
   }
 
-  int InitSchemaLocked(std::string* error) {
-    int64_t version = 0;
-    if (read_only_) {
-      int rc = connection_.QueryInt("PRAGMA user_version", &version);
-      if (rc != SQLITE_OK) {
-        *error = DescribeSqliteError(rc);
-        return rc;
-      }
-      if (version != kSchemaVersion) {
-        *error = "read-only file has schema version " +
-                 std::to_string(version);
-        return SQLITE_CANTOPEN;
-      }
-      return SQLITE_OK;
-    }
-    // IMMEDIATE: two processes creating the file at once serialize here.
-    int rc = connection_.Exec("BEGIN IMMEDIATE");
-    if (rc == SQLITE_OK) {
-      rc = connection_.QueryInt("PRAGMA user_version", &version);
-    }
-    if (rc == SQLITE_OK && version > kSchemaVersion) {
-      connection_.Exec("ROLLBACK");
-      // A newer server owns this file: leave it alone rather than fight.
-      *error = "schema version " + std::to_string(version) +
-               " is newer than supported " + std::to_string(kSchemaVersion);
-      return SQLITE_CANTOPEN;
-    }
-    if (rc == SQLITE_OK && version < kSchemaVersion) {
-      rc = connection_.Exec(kCreateSchema);
-    }
-    if (rc == SQLITE_OK) rc = connection_.Exec("COMMIT");
-    if (rc != SQLITE_OK) {
-      connection_.Exec("ROLLBACK");
-      *error = DescribeSqliteError(rc);
-    }
-    return rc;
+  // Retires the current generation: pooled readers and the writer reconnect.
+  void CloseGenerationLocked() {
+    open_.store(false, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    CloseIdleReaders();
+    CloseAnchorLocked();
   }
 
-  int PrepareLocked() {
-    sqlite3* db = connection_.db();
-    const std::pair<Statement*, const char*> statements[] = {
-        {&select_,
-         "SELECT id, value, digest, created_ms, used_ms FROM entries"
-         " WHERE key = ?1"},
-        {&touch_, "UPDATE entries SET used_ms = ?2 WHERE id = ?1"},
-        {&delete_id_, "DELETE FROM entries WHERE id = ?1"},
-        {&upsert_,
-         "INSERT INTO entries(key, value, digest, size, created_ms, used_ms)"
-         " VALUES (?1, ?2, ?3, ?4, ?5, ?5) ON CONFLICT(key) DO UPDATE SET"
-         " value = excluded.value, digest = excluded.digest,"
-         " size = excluded.size, created_ms = excluded.created_ms,"
-         " used_ms = excluded.used_ms"},
-        {&existing_size_, "SELECT size FROM entries WHERE key = ?1"},
-        {&total_bytes_, "SELECT bytes FROM totals WHERE id = 0"},
-        {&oldest_,
-         "SELECT id, size FROM entries WHERE key <> ?1"
-         " ORDER BY used_ms, id LIMIT 64"},
-        {&purge_expired_, "DELETE FROM entries WHERE created_ms <= ?1"},
-    };
-    for (const auto& [statement, sql] : statements) {
-      const int rc = statement->Prepare(db, sql);
-      if (rc != SQLITE_OK) return rc;
-    }
-    return SQLITE_OK;
+  // The last connection to close checkpoints and deletes the WAL by name:
+  // only right while the path still names the file the anchor opened.
+  void CloseAnchorLocked() {
+    if (anchor_.is_open() && !StillOpened()) anchor_.CloseWithoutCheckpoint();
+    anchor_.Close();
   }
 
-  // Renames the damaged file (and its WAL) out of the way so a fresh one can
-  // be created, unless another process already did.
   void MoveAsideLocked(const std::string& reason) {
-    const FileIdentity opened = identity_;
-    CloseLocked();
-    const FileIdentity current = IdentityOf(options_.path);
-    std::string note = "corrupt cache file (" + reason + ")";
-    if (current.valid && (!opened.valid || opened == current)) {
-      std::string aside = options_.path + ".corrupt-" + UtcStamp(NowMs());
-      for (int n = 1; std::filesystem::exists(aside); ++n) {
-        aside = options_.path + ".corrupt-" + UtcStamp(NowMs()) + "-" +
-                std::to_string(n);
-      }
-      std::error_code ec;
-      std::filesystem::rename(options_.path, aside, ec);
-      if (ec) {
-        note += "; could not move it aside: " + ec.message();
-      } else {
-        std::filesystem::rename(options_.path + "-wal", aside + "-wal", ec);
-        std::filesystem::remove(options_.path + "-shm", ec);
-        note += " moved to " + aside + " and recreated";
-      }
-    }
-    MarkFailure(note, /*count_error=*/true);
+    CloseGenerationLocked();
+    MarkFailure(internal::MoveCorruptFileAside(options_.path, identity_,
+                                               NowMs(), reason),
+                /*count_error=*/true);
     next_open_ms_ = 0;
   }
 
-  // Handles a failed statement: corruption triggers recovery, anything else
-  // is reported. Returns nothing; callers treat the operation as failed.
-  void OnError(const char* operation, int rc) {
-    if (IsCorruption(rc)) {
-      MoveAsideLocked(DescribeSqliteError(rc));
-      EnsureOpenLocked();
+  // Corruption seen by a reader or the writer in `generation`: move the
+  // file aside and start a fresh one, unless another thread already did.
+  void Recover(const std::string& reason, uint64_t generation) {
+    std::lock_guard<std::mutex> lock(open_mu_);
+    if (!open_.load() || generation_.load() != generation) return;
+    if (options_.read_only) {  // never rename a file opened read-only
+      MarkFailure("corrupt cache file (" + reason + ")", /*count_error=*/true);
       return;
     }
-    MarkFailure(std::string(operation) + " failed: " + DescribeSqliteError(rc),
-                /*count_error=*/true);
+    MoveAsideLocked(reason);
+    OpenLocked();
   }
 
-  // ---- reads ---------------------------------------------------------------
+  // ---- the background writer -----------------------------------------------
 
-  std::optional<std::string> GetLocked(const std::string& key) {
-    if (!EnsureOpenLocked()) return std::nullopt;
-    select_.BindText(1, key);
-    const int rc = select_.Step();
-    if (rc == SQLITE_DONE) {
-      select_.Reset();
-      return std::nullopt;
-    }
-    if (rc != SQLITE_ROW) {
-      select_.Reset();
-      OnError("read", rc);
-      return std::nullopt;
-    }
-    const int64_t id = select_.ColumnInt(0);
-    std::string value(select_.ColumnBlob(1));
-    const std::string_view digest = select_.ColumnBlob(2);
-    const int64_t created_ms = select_.ColumnInt(3);
-    const int64_t used_ms = select_.ColumnInt(4);
-    const Sha256Digest actual = Sha256(value);
-    const bool intact =
-        digest.size() == actual.size() &&
-        std::equal(actual.begin(), actual.end(),
-                   reinterpret_cast<const uint8_t*>(digest.data()));
-    select_.Reset();
-    if (!intact) {
-      MoveAsideLocked("stored value does not match its SHA-256");
-      EnsureOpenLocked();
-      return std::nullopt;
-    }
-    const int64_t now = NowMs();
-    if (Expired(created_ms, now)) {
-      RunWithoutWaiting(delete_id_, id, nullptr, /*count_eviction=*/true);
-      return std::nullopt;
-    }
-    // LRU bookkeeping is best effort: a hit never waits for a writer, and a
-    // hot entry is re-stamped at most once per touch_interval_ms so that
-    // repeated hits cost a read, not a write transaction.
-    if (now - used_ms >= options_.touch_interval_ms) {
-      RunWithoutWaiting(touch_, id, &now, /*count_eviction=*/false);
-    }
-    return value;
-  }
-
-  bool Expired(int64_t created_ms, int64_t now) const {
-    return options_.ttl_seconds > 0 &&
-           now - created_ms >= options_.ttl_seconds * 1000;
-  }
-
-  void RunWithoutWaiting(Statement& statement, int64_t id,
-                         const int64_t* now, bool count_eviction) {
-    if (read_only_) return;
-    connection_.SetBusyTimeout(0);
-    statement.BindInt(1, id);
-    if (now != nullptr) statement.BindInt(2, *now);
-    const int rc = statement.Step();
-    statement.Reset();
-    connection_.SetBusyTimeout(options_.busy_timeout_ms);
-    if (rc == SQLITE_DONE) {
-      if (count_eviction && sqlite3_changes(connection_.db()) > 0) {
-        ++evictions_;
+  void WriterLoop() {
+    WriteBatch batch;
+    while (queue_.Take(&batch)) {
+      size_t failed = 0;
+      try {
+        if (!batch.empty()) failed = Process(batch);
+      } catch (...) {  // bad_alloc: lose this batch, keep the thread
+        failed = batch.writes.size();
       }
-    } else if (IsCorruption(rc)) {
-      OnError("update", rc);
+      queue_.Done(batch, failed);
     }
-    // SQLITE_BUSY here is expected under write contention; not an error.
+    writer_.Close();
   }
 
-  // ---- writes --------------------------------------------------------------
+  // Applies batch; returns how many of its values were not stored.
+  size_t Process(const WriteBatch& batch) {
+    uint64_t generation = 0;
+    if (!WriterReady(&generation)) return batch.writes.size();
+    std::vector<RowToWrite> rows;
+    rows.reserve(batch.writes.size());
+    for (const auto& value : batch.writes) {
+      rows.push_back({value.get(), Sha256(value->bytes), Charged(*value), 0});
+    }
+    uint64_t evicted = 0;
+    const int rc = writer_.Apply(batch.touches, batch.purge_requested, rows,
+                                 NowMs(), &evicted);
+    if (rc == SQLITE_OK) {
+      evictions_.fetch_add(evicted, std::memory_order_relaxed);
+      writes_.fetch_add(rows.size(), std::memory_order_relaxed);
+      if (!rows.empty()) MarkHealthy();
+      return 0;
+    }
+    if (rows.empty()) {  // re-stamps and purges are best effort
+      if (IsCorruption(rc)) OnWriteFailure(rc, generation);
+      return 0;
+    }
+    if ((rc & 0xFF) == SQLITE_FULL) return WriteOneByOne(rows, generation);
+    OnWriteFailure(rc, generation);
+    return rows.size();
+  }
 
-  bool PutLocked(const std::string& key, std::string_view value) {
-    if (!EnsureOpenLocked()) return false;
-    if (read_only_) {
-      ++errors_;
-      return false;
+  // After SQLITE_FULL: each value alone, and when it still does not fit,
+  // free a tenth of the cache on top of its own size and try once more.
+  size_t WriteOneByOne(std::vector<RowToWrite>& rows, uint64_t generation) {
+    size_t failed = 0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      uint64_t evicted = 0;
+      int rc = writer_.Apply({}, false, {rows[i]}, NowMs(), &evicted);
+      if ((rc & 0xFF) == SQLITE_FULL) {
+        int64_t total = 0;
+        writer_.ReadTotal(&total);
+        rows[i].extra_free = total / 10 + rows[i].charged;
+        rc = writer_.Apply({}, false, {rows[i]}, NowMs(), &evicted);
+      }
+      if (rc == SQLITE_OK) {
+        evictions_.fetch_add(evicted, std::memory_order_relaxed);
+        writes_.fetch_add(1, std::memory_order_relaxed);
+        MarkHealthy();
+        continue;
+      }
+      ++failed;
+      OnWriteFailure(rc, generation);
+      if (IsCorruption(rc)) return failed + rows.size() - i - 1;
     }
-    const int64_t charged = static_cast<int64_t>(key.size() + value.size()) +
-                            SqliteCacheOptions::kRowOverheadBytes;
-    if (key.empty() || charged > options_.max_bytes) return false;
-    const Sha256Digest digest = Sha256(value);
-    int rc = WriteLocked(key, value, digest, charged, /*extra_free=*/0);
-    if ((rc & 0xFF) == SQLITE_FULL) {
-      // The disk (or max_page_count) is full before the cap: free a tenth of
-      // the cache on top of the row's own size and try once more.
-      int64_t total = 0;
-      ReadTotalLocked(&total);
-      rc = WriteLocked(key, value, digest, charged, total / 10 + charged);
+    return failed;
+  }
+
+  void OnWriteFailure(int rc, uint64_t generation) {
+    if (IsCorruption(rc)) {
+      writer_.Close();  // no connection of ours may keep the old file's WAL
+      Recover(DescribeSqliteError(rc), generation);
+      return;
     }
+    MarkFailure("write failed: " + DescribeSqliteError(rc), /*count_error=*/true);
+  }
+
+  // The writer's connection to the current generation of the file.
+  bool WriterReady(uint64_t* generation) {
+    if (!EnsureOpen(generation, /*wait=*/true)) return false;
+    if (writer_.is_open() && writer_generation_ == *generation) return true;
+    const int rc = writer_.Open(options_.path);
     if (rc != SQLITE_OK) {
-      OnError("write", rc);
+      OnWriteFailure(rc, *generation);
       return false;
     }
-    MarkHealthy();
+    writer_generation_ = *generation;
     return true;
   }
 
-  int ReadTotalLocked(int64_t* total) {
-    const int rc = total_bytes_.Step();
-    if (rc == SQLITE_ROW) *total = total_bytes_.ColumnInt(0);
-    total_bytes_.Reset();
-    return rc == SQLITE_ROW ? SQLITE_OK : rc;
-  }
-
-  // One transaction: drop expired rows, evict LRU rows until the new row
-  // fits under max_bytes (and at least extra_free bytes are freed), then
-  // upsert.
-  int WriteLocked(const std::string& key, std::string_view value,
-                  const Sha256Digest& digest, int64_t charged,
-                  int64_t extra_free) {
-    int rc = connection_.Exec("BEGIN IMMEDIATE");
-    if (rc != SQLITE_OK) return rc;
-    uint64_t evicted = 0;
-    rc = WriteInTransactionLocked(key, value, digest, charged, extra_free,
-                                  &evicted);
-    if (rc == SQLITE_OK) rc = connection_.Exec("COMMIT");
-    if (rc != SQLITE_OK) {
-      connection_.Exec("ROLLBACK");
-      return rc;
-    }
-    evictions_ += evicted;
-    return SQLITE_OK;
-  }
-
-  int WriteInTransactionLocked(const std::string& key, std::string_view value,
-                               const Sha256Digest& digest, int64_t charged,
-                               int64_t extra_free, uint64_t* evicted) {
-    const int64_t now = NowMs();
-    int rc = SQLITE_OK;
-    if (options_.ttl_seconds > 0) {
-      purge_expired_.BindInt(1, now - options_.ttl_seconds * 1000);
-      rc = purge_expired_.Step();
-      purge_expired_.Reset();
-      if (rc != SQLITE_DONE) return rc;
-      *evicted += sqlite3_changes(connection_.db());
-    }
-    int64_t total = 0;
-    rc = ReadTotalLocked(&total);
-    if (rc != SQLITE_OK) return rc;
-    int64_t existing = 0;
-    existing_size_.BindText(1, key);
-    rc = existing_size_.Step();
-    if (rc == SQLITE_ROW) existing = existing_size_.ColumnInt(0);
-    existing_size_.Reset();
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return rc;
-
-    // Free what the cap needs, or extra_free when the disk itself was full.
-    int64_t to_free =
-        std::max(total - existing + charged - options_.max_bytes, extra_free);
-    while (to_free > 0) {
-      std::vector<std::pair<int64_t, int64_t>> victims;  // (id, size)
-      oldest_.BindText(1, key);
-      while ((rc = oldest_.Step()) == SQLITE_ROW) {
-        victims.emplace_back(oldest_.ColumnInt(0), oldest_.ColumnInt(1));
-      }
-      oldest_.Reset();
-      if (rc != SQLITE_DONE) return rc;
-      if (victims.empty()) break;  // only the key itself is left
-      for (const auto& [id, size] : victims) {
-        if (to_free <= 0) break;
-        delete_id_.BindInt(1, id);
-        rc = delete_id_.Step();
-        delete_id_.Reset();
-        if (rc != SQLITE_DONE) return rc;
-        to_free -= size;
-        ++*evicted;
-      }
-    }
-
-    upsert_.BindText(1, key);
-    upsert_.BindBlob(2, value.data(), value.size());
-    upsert_.BindBlob(3, digest.data(), digest.size());
-    upsert_.BindInt(4, charged);
-    upsert_.BindInt(5, now);
-    rc = upsert_.Step();
-    upsert_.Reset();
-    return rc == SQLITE_DONE ? SQLITE_OK : rc;
-  }
-
   const SqliteCacheOptions options_;
-  mutable std::mutex mu_;
-  Connection connection_;
-  Statement select_, touch_, delete_id_, upsert_, existing_size_,
-      total_bytes_, oldest_, purge_expired_;
-  FileIdentity identity_;
   bool invalid_options_ = false;
-  bool read_only_ = false;
-  int64_t next_open_ms_ = 0;
+  WriteQueue queue_;
+  CacheWriter writer_;             // writer thread only
+  uint64_t writer_generation_ = 0;  // writer thread only
 
-  uint64_t hits_ = 0, misses_ = 0, writes_ = 0, evictions_ = 0, errors_ = 0;
+  std::mutex open_mu_;  // opening, recovery; guards the members below
+  Connection anchor_;
+  FileIdentity identity_;
+  int64_t next_open_ms_ = 0;
+  // Read without the lock on the request path.
+  std::atomic<bool> open_{false};
+  std::atomic<bool> read_only_{false};
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<uint64_t> opened_device_{0}, opened_inode_{0};
+
+  std::mutex pool_mu_;  // held for list operations only
+  std::condition_variable pool_cv_;
+  std::vector<std::unique_ptr<CacheReader>> idle_;
+  int readers_open_ = 0;
+
+  std::atomic<uint64_t> hits_{0}, misses_{0}, writes_{0}, evictions_{0},
+      errors_{0}, dropped_{0};
+  mutable std::mutex status_mu_;
   bool degraded_ = false;
   std::string warning_;
+
+  std::thread writer_thread_;
 };
 
 }  // namespace
@@ -573,7 +556,7 @@ std::unique_ptr<ResultCache> OpenSqliteCache(
   try {
     return std::make_unique<SqliteResultCache>(options);
   } catch (...) {
-    // Allocation failure while opening: fall back to storing nothing.
+    // Allocation failure (or no thread) while opening: store nothing.
     return MakeDisabledCache();
   }
 }

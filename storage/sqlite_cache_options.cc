@@ -32,6 +32,10 @@ bool SqliteCacheOptions::IsValid(std::string* error) const {
     return Fail(error, "touch_interval_ms must be >= 0");
   }
   if (max_page_count < 0) return Fail(error, "max_page_count must be >= 0");
+  if (max_readers < 1 || max_readers > 64) {
+    return Fail(error, "max_readers must be in [1, 64]");
+  }
+  if (max_queue_bytes < 0) return Fail(error, "max_queue_bytes must be >= 0");
   return true;
 }
 

@@ -85,11 +85,13 @@ std::string_view Statement::ColumnBlob(int column) const {
 
 Connection::~Connection() { Close(); }
 
-int Connection::Open(const std::string& path) {
+int Connection::Open(const std::string& path, Mode mode) {
   Close();
-  // NOMUTEX: the cache's own mutex serializes use of this connection.
+  // NOMUTEX: one thread at a time uses a connection (see the header).
   const int flags =
-      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+      SQLITE_OPEN_NOMUTEX |
+      (mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
+                               : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     Close();
@@ -103,6 +105,13 @@ void Connection::Close() {
   // close_v2 defers the close until any leftover statement is finalized.
   if (db_ != nullptr) sqlite3_close_v2(db_);
   db_ = nullptr;
+}
+
+void Connection::CloseWithoutCheckpoint() {
+  if (db_ != nullptr) {
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+  }
+  Close();
 }
 
 int Connection::Exec(const char* sql) {

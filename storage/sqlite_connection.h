@@ -1,6 +1,7 @@
 // Thin RAII wrappers over the SQLite C API used by the cache: a connection,
 // prepared statements, and readable error descriptions. Not thread-safe by
-// themselves; SqliteResultCache serializes access with its mutex.
+// themselves: each connection is used by one thread at a time (the writer
+// thread, or a Get holding it from the reader pool).
 #pragma once
 
 #include <sqlite3.h>
@@ -56,10 +57,16 @@ class Connection {
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
 
-  /// Opens (creating) path read-write; returns the result code. On failure
-  /// the connection stays closed.
-  int Open(const std::string& path);
+  enum class Mode { kReadWriteCreate, kReadOnly };
+  /// Opens path (kReadWriteCreate creates it); returns the result code. On
+  /// failure the connection stays closed.
+  int Open(const std::string& path, Mode mode = Mode::kReadWriteCreate);
   void Close();
+  /// Closes without the final checkpoint and WAL clean-up. Needed when the
+  /// file this connection opened is no longer the one at its path (moved
+  /// aside or deleted): SQLite deletes "<path>-wal" and "<path>-shm" by
+  /// name on the last close, which would destroy the new file's WAL.
+  void CloseWithoutCheckpoint();
   bool is_open() const { return db_ != nullptr; }
   sqlite3* db() const { return db_; }
 

@@ -37,12 +37,16 @@ TEST(SqliteCacheTest, MissThenPutThenHit) {
   auto cache = OpenSqliteCache(OptionsFor(dir));
   EXPECT_EQ(cache->Get("k"), std::nullopt);
   EXPECT_TRUE(cache->Put("k", "response-bytes"));
-  EXPECT_EQ(cache->Get("k"), "response-bytes");
+  EXPECT_EQ(cache->Get("k"), "response-bytes");  // from the write queue
+  EXPECT_TRUE(cache->Flush());
+  EXPECT_EQ(cache->Get("k"), "response-bytes");  // from the file
   const CacheStats stats = cache->Stats();
-  EXPECT_EQ(stats.hits, 1u);
+  EXPECT_EQ(stats.hits, 2u);
   EXPECT_EQ(stats.misses, 1u);
   EXPECT_EQ(stats.writes, 1u);
   EXPECT_EQ(stats.errors, 0u);
+  EXPECT_EQ(stats.dropped, 0u);
+  EXPECT_EQ(stats.queued_bytes, 0u);
   EXPECT_FALSE(stats.degraded);
   EXPECT_EQ(stats.status, "ok");
 }
@@ -58,6 +62,9 @@ TEST(SqliteCacheTest, StoresBinaryAndEmptyValuesAndReplaces) {
   EXPECT_TRUE(cache->Put("bin", "second"));
   EXPECT_EQ(cache->Get("bin"), "second");
   EXPECT_FALSE(cache->Put("", "empty keys are refused"));
+  ASSERT_TRUE(cache->Flush());
+  EXPECT_EQ(cache->Get("bin"), "second");  // the later write won in the file
+  EXPECT_EQ(cache->Get("empty"), std::string());
 }
 
 TEST(SqliteCacheTest, SurvivesReopenAndCreatesParentDirectory) {
@@ -89,9 +96,12 @@ TEST(SqliteCacheTest, EvictsLeastRecentlyUsedFirst) {
     ASSERT_TRUE(cache->Put(key, value));
     clock.Advance(1);
   }
+  // The re-stamp of a hit is queued before the next write, whether the hit
+  // came from the queue or the file.
   ASSERT_TRUE(cache->Get("k0").has_value());  // k0 is now the most recent
   clock.Advance(1);
   ASSERT_TRUE(cache->Put("k3", value));  // must evict k1, the LRU entry
+  ASSERT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Stats().evictions, 1u);
   clock.Advance(1);
   EXPECT_FALSE(cache->Get("k1").has_value());
@@ -102,6 +112,7 @@ TEST(SqliteCacheTest, EvictsLeastRecentlyUsedFirst) {
   // Order of use is now k2, k0, k3: a double-size row (2666 bytes) needs
   // 3 * 1366 + 2666 - 4200 = 2564 bytes freed, i.e. k2 and k0.
   ASSERT_TRUE(cache->Put("k4", std::string(2600, 'y')));
+  ASSERT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Stats().evictions, 3u);
   EXPECT_FALSE(cache->Get("k2").has_value());
   EXPECT_FALSE(cache->Get("k0").has_value());
@@ -131,14 +142,19 @@ TEST(SqliteCacheTest, EntriesExpireAfterTtl) {
   ASSERT_TRUE(cache->Put("k", "v"));
   clock.Advance(9'999);
   EXPECT_EQ(cache->Get("k"), "v");  // age 9.999 s < 10 s; use does not extend
+  ASSERT_TRUE(cache->Flush());
   clock.Advance(1);
   EXPECT_EQ(cache->Get("k"), std::nullopt);  // age 10 s: expired
+  ASSERT_TRUE(cache->Flush());  // the miss queued a purge
   EXPECT_EQ(cache->Stats().evictions, 1u);
   // Expired rows are also purged by writes.
   ASSERT_TRUE(cache->Put("a", "1"));
+  ASSERT_TRUE(cache->Flush());
   clock.Advance(10'000);
   ASSERT_TRUE(cache->Put("b", "2"));
+  ASSERT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Stats().evictions, 2u);
+  EXPECT_EQ(cache->Get("a"), std::nullopt);
   EXPECT_EQ(cache->Get("b"), "2");
 }
 
@@ -149,6 +165,7 @@ TEST(SqliteCacheTest, TtlZeroNeverExpires) {
   options.now_ms = clock.Function();
   auto cache = OpenSqliteCache(options);
   ASSERT_TRUE(cache->Put("k", "v"));
+  ASSERT_TRUE(cache->Flush());
   clock.Advance(int64_t{10} * 365 * 24 * 3600 * 1000);
   EXPECT_EQ(cache->Get("k"), "v");
 }
@@ -174,6 +191,10 @@ TEST(SqliteCacheOptionsTest, ValidatesEachField) {
        "touch_interval_ms"},
       {[](SqliteCacheOptions& o) { o.max_page_count = -1; },
        "max_page_count"},
+      {[](SqliteCacheOptions& o) { o.max_readers = 0; }, "max_readers"},
+      {[](SqliteCacheOptions& o) { o.max_readers = 65; }, "max_readers"},
+      {[](SqliteCacheOptions& o) { o.max_queue_bytes = -1; },
+       "max_queue_bytes"},
   };
   for (const Case& c : cases) {
     SqliteCacheOptions options;
@@ -192,6 +213,7 @@ TEST(SqliteCacheOptionsTest, InvalidOptionsGivePassThroughCache) {
   ASSERT_NE(cache, nullptr);
   EXPECT_FALSE(cache->Put("k", "v"));
   EXPECT_EQ(cache->Get("k"), std::nullopt);
+  EXPECT_TRUE(cache->Flush());  // nothing was accepted, nothing to wait for
   const CacheStats stats = cache->Stats();
   EXPECT_TRUE(stats.degraded);
   EXPECT_NE(stats.status.find("max_bytes"), std::string::npos) << stats.status;
@@ -201,6 +223,7 @@ TEST(DisabledCacheTest, StoresNothing) {
   auto cache = MakeDisabledCache();
   EXPECT_FALSE(cache->Put("k", "v"));
   EXPECT_EQ(cache->Get("k"), std::nullopt);
+  EXPECT_TRUE(cache->Flush());
   const CacheStats stats = cache->Stats();
   EXPECT_EQ(stats.misses, 1u);
   EXPECT_EQ(stats.writes, 0u);

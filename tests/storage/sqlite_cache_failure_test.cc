@@ -67,6 +67,7 @@ TEST(SqliteCacheFailureTest, GarbageFileIsMovedAsideAndRecreated) {
   EXPECT_EQ(ReadFile(dir.File(aside[0])), RandomBytes(64 * 1024, 7));
   EXPECT_EQ(cache->Get("k"), std::nullopt);
   EXPECT_TRUE(cache->Put("k", "v"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("k"), "v");
   const CacheStats stats = cache->Stats();
   EXPECT_EQ(stats.errors, 1u);
@@ -94,6 +95,7 @@ TEST(SqliteCacheFailureTest, DamagedValueIsNeverServed) {
   EXPECT_TRUE(Contains(cache->Stats().status, "SHA-256"))
       << cache->Stats().status;
   EXPECT_TRUE(cache->Put("k", value));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("k"), value);
 }
 
@@ -122,6 +124,7 @@ TEST(SqliteCacheFailureTest, DamagedPagesNeverCrashAndRecover) {
     }
   }
   EXPECT_TRUE(cache->Put("fresh", "value"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("fresh"), "value");
   EXPECT_EQ(dir.FilesStartingWith("cache.sqlite.corrupt-").size(), 1u);
   EXPECT_GE(cache->Stats().errors, 1u);
@@ -150,24 +153,78 @@ TEST(SqliteCacheFailureTest, UnusablePathServesUncachedAndHealsLater) {
   EXPECT_FALSE(cache->Put("k", "v"));  // still inside the retry interval
   now += 5000;
   EXPECT_TRUE(cache->Put("k", "v"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("k"), "v");
   EXPECT_FALSE(cache->Stats().degraded);
 }
 
+// A read-only directory (r-x) cannot hold a new cache file. Root ignores
+// the permission bits, so the cache is also opened with read_only (SQLite
+// mode=ro), which never creates a file: the same outcome for any user.
 TEST(SqliteCacheFailureTest, ReadOnlyDirectoryServesUncached) {
-  if (geteuid() == 0) GTEST_SKIP() << "root ignores directory permissions";
   TempDir dir;
   std::filesystem::create_directory(dir.File("ro"));
   std::filesystem::permissions(dir.File("ro"),
                                std::filesystem::perms::owner_read |
                                    std::filesystem::perms::owner_exec);
+  for (const bool read_only_mode : {false, true}) {
+    if (!read_only_mode && geteuid() == 0) continue;  // root could write
+    SqliteCacheOptions options;
+    options.path = dir.File("ro/cache.sqlite");
+    options.read_only = read_only_mode;
+    auto cache = OpenSqliteCache(options);
+    EXPECT_FALSE(cache->Put("k", "v"));
+    EXPECT_EQ(cache->Get("k"), std::nullopt);
+    EXPECT_TRUE(cache->Flush());
+    const CacheStats stats = cache->Stats();
+    EXPECT_TRUE(stats.degraded);
+    EXPECT_TRUE(Contains(stats.status, "cannot open cache")) << stats.status;
+    EXPECT_GE(stats.errors, 1u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("ro/cache.sqlite")));
+  std::filesystem::permissions(dir.File("ro"), std::filesystem::perms::owner_all);
+}
+
+// An existing cache opened read-only (as a replica on a read-only volume
+// would): hits are served with their exact bytes, nothing is written, and
+// the file is left byte-for-byte as it was. Works as root.
+TEST(SqliteCacheFailureTest, ReadOnlyFileServesHitsAndStoresNothing) {
+  TempDir dir;
   SqliteCacheOptions options;
-  options.path = dir.File("ro/cache.sqlite");
+  options.path = dir.File("cache.sqlite");
+  const std::string value = RandomBytes(5000, 3);
+  {
+    auto writer = OpenSqliteCache(options);
+    ASSERT_TRUE(writer->Put("k", value));
+  }  // closed: WAL checkpointed into the main file
+  const std::string before = ReadFile(options.path);
+  options.read_only = true;
   auto cache = OpenSqliteCache(options);
-  EXPECT_FALSE(cache->Put("k", "v"));
+  EXPECT_EQ(cache->Get("k"), value);
+  EXPECT_FALSE(cache->Put("k2", "v"));
+  EXPECT_EQ(cache->Get("k2"), std::nullopt);
+  EXPECT_TRUE(cache->Flush());
+  const CacheStats stats = cache->Stats();
+  EXPECT_TRUE(stats.degraded);
+  EXPECT_TRUE(Contains(stats.status, "read-only")) << stats.status;
+  EXPECT_EQ(stats.errors, 0u);  // asked for, not a failure
+  EXPECT_EQ(stats.hits, 1u);
+  cache.reset();
+  EXPECT_EQ(ReadFile(options.path), before);
+}
+
+// Garbage opened read-only is reported, never renamed or recreated.
+TEST(SqliteCacheFailureTest, ReadOnlyGarbageIsLeftInPlace) {
+  TempDir dir;
+  SqliteCacheOptions options;
+  options.path = dir.File("cache.sqlite");
+  options.read_only = true;
+  WriteFile(options.path, RandomBytes(8192, 5));
+  auto cache = OpenSqliteCache(options);
   EXPECT_EQ(cache->Get("k"), std::nullopt);
   EXPECT_TRUE(cache->Stats().degraded);
-  std::filesystem::permissions(dir.File("ro"), std::filesystem::perms::owner_all);
+  EXPECT_TRUE(dir.FilesStartingWith("cache.sqlite.corrupt-").empty());
+  EXPECT_EQ(ReadFile(options.path), RandomBytes(8192, 5));
 }
 
 TEST(SqliteCacheFailureTest, WriteLockHeldElsewhereFailsWithinBusyTimeout) {
@@ -178,11 +235,16 @@ TEST(SqliteCacheFailureTest, WriteLockHeldElsewhereFailsWithinBusyTimeout) {
   auto cache = OpenSqliteCache(options);
   ASSERT_TRUE(cache->Put("before", "v"));
 
+  ASSERT_TRUE(cache->Flush());
+
   RawConnection other(options.path);
   ASSERT_EQ(other.Exec("BEGIN EXCLUSIVE"), SQLITE_OK);
   ASSERT_EQ(other.Exec("DELETE FROM entries WHERE key = 'nothing'"), SQLITE_OK);
+  // Accepted at once: the background writer is the one that waits.
+  EXPECT_TRUE(cache->Put("during", "v"));
+  EXPECT_EQ(cache->Get("during"), "v");  // read-your-writes from the queue
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_FALSE(cache->Put("during", "v"));
+  EXPECT_FALSE(cache->Flush());  // the write gave up after the busy timeout
   const double waited = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - start)
                             .count();
@@ -190,6 +252,7 @@ TEST(SqliteCacheFailureTest, WriteLockHeldElsewhereFailsWithinBusyTimeout) {
   // beyond any scheduler noise on a loaded 2-core machine.
   EXPECT_LT(waited, 5.0);
   EXPECT_EQ(cache->Get("before"), "v");  // WAL readers are not blocked
+  EXPECT_EQ(cache->Get("during"), std::nullopt);  // not stored
   CacheStats stats = cache->Stats();
   EXPECT_TRUE(stats.degraded);
   EXPECT_TRUE(Contains(stats.status, "SQLITE_BUSY")) << stats.status;
@@ -197,6 +260,7 @@ TEST(SqliteCacheFailureTest, WriteLockHeldElsewhereFailsWithinBusyTimeout) {
 
   ASSERT_EQ(other.Exec("COMMIT"), SQLITE_OK);
   EXPECT_TRUE(cache->Put("after", "v"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("after"), "v");
   EXPECT_FALSE(cache->Stats().degraded);
 }
@@ -236,6 +300,7 @@ TEST(SqliteCacheFailureTest, ExclusiveLockAtOpenGivesPassThroughThenRecovers) {
   now += 1000;
   EXPECT_EQ(cache->Get("k"), "v");
   EXPECT_TRUE(cache->Put("k2", "v2"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_FALSE(cache->Stats().degraded);
 }
 
@@ -249,19 +314,23 @@ TEST(SqliteCacheFailureTest, FullDatabaseEvictsToMakeRoomOrFailsCleanly) {
   for (int i = 0; i < 100; ++i) {  // ~800 KB offered to a ~192 KiB file
     ASSERT_TRUE(cache->Put("key" + std::to_string(i), value)) << i;
   }
+  EXPECT_TRUE(cache->Flush());  // every value stored, by evicting older ones
   CacheStats stats = cache->Stats();
   EXPECT_GT(stats.evictions, 0u);
   EXPECT_EQ(stats.errors, 0u);
   EXPECT_EQ(cache->Get("key99"), value);
 
-  // A value that can never fit in the page limit: Put fails, serving goes on.
-  EXPECT_FALSE(cache->Put("huge", std::string(1 << 20, 'h')));
+  // A value that can never fit in the page limit: its write fails, serving
+  // goes on.
+  EXPECT_TRUE(cache->Put("huge", std::string(1 << 20, 'h')));
+  EXPECT_FALSE(cache->Flush());
   stats = cache->Stats();
   EXPECT_EQ(stats.errors, 1u);
   EXPECT_TRUE(stats.degraded);
   EXPECT_TRUE(Contains(stats.status, "SQLITE_FULL")) << stats.status;
   EXPECT_EQ(cache->Get("huge"), std::nullopt);
   EXPECT_TRUE(cache->Put("small", "ok"));
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(cache->Get("small"), "ok");
   EXPECT_FALSE(cache->Stats().degraded);
 }

@@ -50,6 +50,8 @@ TEST(SqliteCacheSharingTest, TwoConnectionsSeeEachOthersWrites) {
   auto b = OpenSqliteCache(options);
   ASSERT_TRUE(a->Put("from-a", "1"));
   ASSERT_TRUE(b->Put("from-b", "2"));
+  ASSERT_TRUE(a->Flush());  // another object sees only what is in the file
+  ASSERT_TRUE(b->Flush());
   EXPECT_EQ(b->Get("from-a"), "1");
   EXPECT_EQ(a->Get("from-b"), "2");
 }
@@ -63,16 +65,25 @@ TEST(SqliteCacheSharingTest, FollowsTheFileWhenAnotherProcessReplacesIt) {
   options.path = dir.File("shared.sqlite");
   auto a = OpenSqliteCache(options);
   ASSERT_TRUE(a->Put("old", "1"));
+  ASSERT_TRUE(a->Flush());
   std::filesystem::rename(options.path, options.path + ".corrupt-test");
   std::error_code ec;
   std::filesystem::rename(options.path + "-wal", options.path + ".corrupt-test-wal", ec);
   std::filesystem::remove(options.path + "-shm", ec);
   auto c = OpenSqliteCache(options);  // the "other process" recreates it
   ASSERT_TRUE(c->Put("new", "2"));
+  ASSERT_TRUE(c->Flush());
   EXPECT_EQ(a->Get("new"), "2");
   EXPECT_EQ(a->Get("old"), std::nullopt);
   ASSERT_TRUE(a->Put("from-a", "3"));
+  ASSERT_TRUE(a->Flush());
   EXPECT_EQ(c->Get("from-a"), "3");
+  // Closing a's connections to the renamed file must not delete the new
+  // file's WAL (SQLite removes "<path>-wal" by name on the last close).
+  a.reset();
+  EXPECT_EQ(c->Get("new"), "2");
+  EXPECT_EQ(c->Get("from-a"), "3");
+  EXPECT_EQ(OpenSqliteCache(options)->Get("from-a"), "3");
   EXPECT_EQ(dir.FilesStartingWith("shared.sqlite.corrupt-").size(), 2u)
       << "no second move-aside";  // the test's own file and its WAL only
 }
@@ -83,6 +94,7 @@ TEST(SqliteCacheSharingTest, DeletedFileIsRecreated) {
   options.path = dir.File("cache.sqlite");
   auto cache = OpenSqliteCache(options);
   ASSERT_TRUE(cache->Put("k", "v"));
+  ASSERT_TRUE(cache->Flush());
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) {
     std::filesystem::remove(options.path + suffix, ec);
@@ -90,6 +102,7 @@ TEST(SqliteCacheSharingTest, DeletedFileIsRecreated) {
   EXPECT_EQ(cache->Get("k"), std::nullopt);  // an operator wiped the cache
   EXPECT_TRUE(std::filesystem::exists(options.path));
   EXPECT_TRUE(cache->Put("k", "v2"));
+  ASSERT_TRUE(cache->Flush());
   EXPECT_EQ(OpenSqliteCache(options)->Get("k"), "v2");
 }
 
@@ -113,6 +126,7 @@ TEST(SqliteCacheSharingTest, ForkedProcessWritesConcurrently) {
       const auto got = cache->Get("parent-" + std::to_string(i));
       if (got && *got != ValueFor("parent-" + std::to_string(i))) ++failures;
     }
+    if (!cache->Flush()) ++failures;  // _exit skips the destructor's drain
     _exit(failures == 0 ? 0 : 1);
   }
   auto cache = OpenSqliteCache(options);
@@ -123,6 +137,7 @@ TEST(SqliteCacheSharingTest, ForkedProcessWritesConcurrently) {
     const auto got = cache->Get("child-" + std::to_string(i));
     if (got && *got != ValueFor("child-" + std::to_string(i))) ++failures;
   }
+  EXPECT_TRUE(cache->Flush());
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
@@ -169,11 +184,13 @@ TEST(SqliteCacheSharingTest, ThreadsHammeringOneCacheStayConsistent) {
     });
   }
   for (std::thread& thread : threads) thread.join();
+  EXPECT_TRUE(cache->Flush());
   EXPECT_EQ(bad_values.load(), 0);
   EXPECT_EQ(failed_puts.load(), 0);
   const CacheStats stats = cache->Stats();
   EXPECT_EQ(stats.hits + stats.misses + stats.writes,
             static_cast<uint64_t>(kThreads * kOps));
+  EXPECT_EQ(stats.dropped, 0u);
   EXPECT_GT(stats.hits, 0u);
   EXPECT_GT(stats.evictions, 0u);
   EXPECT_EQ(stats.errors, 0u);
