@@ -5,5 +5,7 @@ bid_add_gtest(storage_test
     sqlite_cache_basic_test.cc
     sqlite_cache_failure_test.cc
     sqlite_cache_sharing_test.cc
+    sqlite_cache_queue_test.cc
+    sqlite_cache_crash_test.cc
   LIBS bid_storage SQLite::SQLite3
   LABELS storage)
