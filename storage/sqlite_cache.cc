@@ -61,7 +61,7 @@ using internal::WriteBatch;
 using internal::WriteQueue;
 
 // One transaction carries at most this many value bytes, so another
-// process's writer waits at most one such transaction (~30 ms here).
+// process's writer never waits behind one huge transaction.
 constexpr size_t kMaxBatchBytes = size_t{8} << 20;
 // Distinct keys waiting for an LRU re-stamp; more are dropped.
 constexpr size_t kMaxTouches = 4096;

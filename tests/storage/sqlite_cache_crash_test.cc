@@ -1,6 +1,7 @@
 // The cache file under process faults, with the real SqliteCache in forked
-// children: SIGKILL at a random moment during ~1000 writes, and two
-// processes writing one file at once. Afterwards the file passes SQLite's
+// children: SIGKILL at a random moment during ~1000 writes, and several
+// processes writing one file at once (two children and the parent, two of
+// them writing the same keys with different bytes). Afterwards the file passes SQLite's
 // integrity check, every row is exactly the bytes some Put wrote (read with
 // plain SQL, independent of the cache's own digest check), and every value
 // whose Flush was acknowledged is there.
