@@ -8,8 +8,13 @@
 //                  the file for the whole run (this process's writes then
 //                  wait in the busy timeout);
 //   both           the two together.
+// A Get that waits for a lock sleeps in the kernel: `blocked_gets` counts
+// Gets during which this thread made a voluntary context switch, apart
+// from `preempted_gets` (involuntary: the 2 cores were simply busy), so a
+// long p99 can be told apart from waiting for a write.
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -125,12 +130,18 @@ void BM_CacheHit(benchmark::State& state) {
   std::vector<double> micros;
   micros.reserve(state.max_iterations);
   int i = 0;
+  int blocked = 0, preempted = 0;
+  rusage before{}, after{};
   for (auto _ : state) {
+    getrusage(RUSAGE_THREAD, &before);
     const auto start = std::chrono::steady_clock::now();
     std::optional<std::string> hit = cache->Get(Key(i++ % kKeys));
     micros.push_back(std::chrono::duration<double, std::micro>(
                          std::chrono::steady_clock::now() - start)
                          .count());
+    getrusage(RUSAGE_THREAD, &after);
+    blocked += after.ru_nvcsw > before.ru_nvcsw;
+    preempted += after.ru_nivcsw > before.ru_nivcsw;
     if (!hit) state.SkipWithError("a stored value missed");
     benchmark::DoNotOptimize(hit);
   }
@@ -150,6 +161,8 @@ void BM_CacheHit(benchmark::State& state) {
   state.counters["p99_us"] = percentile(0.99);
   state.counters["max_us"] = micros.empty() ? 0.0 : micros.back();
   state.counters["big_writes"] = static_cast<double>(written.load());
+  state.counters["blocked_gets"] = blocked;
+  state.counters["preempted_gets"] = preempted;
   state.counters["write_errors"] = static_cast<double>(stats.errors);
 }
 
