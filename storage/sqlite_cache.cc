@@ -400,12 +400,7 @@ class SqliteResultCache final : public ResultCache {
     CloseAnchorLocked();
   }
 
-  // The last connection to close checkpoints and deletes the WAL by name:
-  // only right while the path still names the file the anchor opened.
-  void CloseAnchorLocked() {
-    if (anchor_.is_open() && !StillOpened()) anchor_.CloseWithoutCheckpoint();
-    anchor_.Close();
-  }
+  void CloseAnchorLocked() { anchor_.Close(); }
 
   void MoveAsideLocked(const std::string& reason) {
     CloseGenerationLocked();

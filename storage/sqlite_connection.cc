@@ -107,13 +107,6 @@ void Connection::Close() {
   db_ = nullptr;
 }
 
-void Connection::CloseWithoutCheckpoint() {
-  if (db_ != nullptr) {
-    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
-  }
-  Close();
-}
-
 int Connection::Exec(const char* sql) {
   return sqlite3_exec(db_, sql, nullptr, nullptr, nullptr);
 }

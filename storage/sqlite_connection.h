@@ -62,11 +62,6 @@ class Connection {
   /// failure the connection stays closed.
   int Open(const std::string& path, Mode mode = Mode::kReadWriteCreate);
   void Close();
-  /// Closes without the final checkpoint and WAL clean-up. Needed when the
-  /// file this connection opened is no longer the one at its path (moved
-  /// aside or deleted): SQLite deletes "<path>-wal" and "<path>-shm" by
-  /// name on the last close, which would destroy the new file's WAL.
-  void CloseWithoutCheckpoint();
   bool is_open() const { return db_ != nullptr; }
   sqlite3* db() const { return db_; }
 

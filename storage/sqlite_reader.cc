@@ -16,8 +16,7 @@ int CacheReader::Open(const std::string& path) {
 
 void CacheReader::Close() {
   select_.Finalize();
-  // Clean-up of the WAL is the write side's job (see the header).
-  connection_.CloseWithoutCheckpoint();
+  connection_.Close();
 }
 
 int CacheReader::Lookup(const std::string& key, StoredRow* row) {

@@ -10,7 +10,6 @@ namespace balance::storage::internal {
 int CacheWriter::Open(const std::string& path) {
   Close();
   int rc = connection_.Open(path);
-  opened_ = IdentityOf(path);
   if (rc == SQLITE_OK) rc = ConfigureWriteConnection(connection_, options_);
   sqlite3* db = connection_.db();
   const std::pair<Statement*, const char*> statements[] = {
@@ -43,9 +42,6 @@ void CacheWriter::Close() {
   for (Statement* statement : {&touch_, &delete_id_, &upsert_, &existing_size_,
                                &total_bytes_, &oldest_, &purge_expired_}) {
     statement->Finalize();
-  }
-  if (connection_.is_open() && !(IdentityOf(options_.path) == opened_)) {
-    connection_.CloseWithoutCheckpoint();
   }
   connection_.Close();
 }

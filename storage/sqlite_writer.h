@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "storage/cache_file.h"
 #include "storage/result_cache.h"
 #include "storage/sha256.h"
 #include "storage/sqlite_connection.h"
@@ -33,7 +32,6 @@ class CacheWriter {
 
   /// Opens a write connection to the (already prepared) file.
   int Open(const std::string& path);
-  /// Closes; skips the final checkpoint when the file was replaced.
   void Close();
   bool is_open() const { return connection_.is_open(); }
 
@@ -54,7 +52,6 @@ class CacheWriter {
 
   const SqliteCacheOptions& options_;
   Connection connection_;
-  FileIdentity opened_;  // the file this connection opened
   Statement touch_, delete_id_, upsert_, existing_size_, total_bytes_,
       oldest_, purge_expired_;
 };

@@ -79,6 +79,25 @@ TEST(SqliteCacheQueueTest, HitsDoNotWaitForABlockedWriter) {
             std::string(100'000, 'b'));
 }
 
+// Opening an existing file only reads its schema version, so a server that
+// starts while another process writes serves hits at once.
+TEST(SqliteCacheQueueTest, OpensAndServesHitsWhileAnotherProcessWrites) {
+  TempDir dir;
+  SqliteCacheOptions options;
+  options.path = dir.File("cache.sqlite");
+  options.busy_timeout_ms = 1500;
+  {
+    auto creator = OpenSqliteCache(options);
+    ASSERT_TRUE(creator->Put("k", "v"));
+  }
+  WriteLockHolder other(options.path);
+  const auto start = std::chrono::steady_clock::now();
+  auto cache = OpenSqliteCache(options);
+  EXPECT_EQ(cache->Get("k"), "v");
+  EXPECT_LT(SecondsSince(start), 0.5) << "opening waited for the write lock";
+  EXPECT_FALSE(cache->Stats().degraded) << cache->Stats().status;
+}
+
 TEST(SqliteCacheQueueTest, FullQueueDropsAndCounts) {
   TempDir dir;
   SqliteCacheOptions options;

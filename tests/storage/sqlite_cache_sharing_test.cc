@@ -78,8 +78,9 @@ TEST(SqliteCacheSharingTest, FollowsTheFileWhenAnotherProcessReplacesIt) {
   ASSERT_TRUE(a->Put("from-a", "3"));
   ASSERT_TRUE(a->Flush());
   EXPECT_EQ(c->Get("from-a"), "3");
-  // Closing a's connections to the renamed file must not delete the new
-  // file's WAL (SQLite removes "<path>-wal" by name on the last close).
+  // Closing a's connections to the renamed file must leave the new file's
+  // WAL alone (SQLite skips its close-time checkpoint and WAL deletion,
+  // which go by path name, for a file that was moved).
   a.reset();
   EXPECT_EQ(c->Get("new"), "2");
   EXPECT_EQ(c->Get("from-a"), "3");
