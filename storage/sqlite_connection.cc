@@ -85,11 +85,13 @@ std::string_view Statement::ColumnBlob(int column) const {
 
 Connection::~Connection() { Close(); }
 
-int Connection::Open(const std::string& path) {
+int Connection::Open(const std::string& path, Mode mode) {
   Close();
-  // NOMUTEX: the cache's own mutex serializes use of this connection.
+  // NOMUTEX: one thread at a time uses a connection (see the header).
   const int flags =
-      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+      SQLITE_OPEN_NOMUTEX |
+      (mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
+                               : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     Close();
