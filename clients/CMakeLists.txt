@@ -1,21 +1,44 @@
-# Sample clients: balance-id-cli (one recording, gRPC or REST) and
-# balance-id-batch (a cohort over the ScoreCohort stream, resumable).
+# balance-id: one command-line client for every method (clients/cli), over
+# gRPC stubs from bid_proto or REST via cpp-httplib; no dependency on core/.
+# Library bid_clients holds everything but main(), for the tests and benches.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
 
+# Subcommands are cli/cmd_*.cc (listed in cli/commands.def).
+file(GLOB bid_client_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cc)
 add_library(bid_clients STATIC
-  cohort_manifest.cc
-  flags.cc
-  grpc_client.cc
-  recording_reader.cc
-  request_builder.cc
-  rest_client.cc)
-target_link_libraries(bid_clients PUBLIC bid_proto bid_common gRPC::grpc++
+  io/atomic_file.cc
+  io/csv_writer.cc
+  io/delimited_table.cc
+  io/input_error.cc
+  io/recording_reader.cc
+  io/units.cc
+  transport/grpc_client.cc
+  transport/methods.cc
+  transport/rest_client.cc
+  transport/retrying_client.cc
+  requests/identify_request.cc
+  cohort/journal.cc
+  cohort/manifest.cc
+  cohort/progress.cc
+  cohort/runner.cc
+  cohort/summary.cc
+  cli/commands.cc
+  cli/flag_checks.cc
+  cli/output.cc
+  cli/recording_flags.cc
+  ${bid_client_commands})
+target_include_directories(bid_clients PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bid_clients PUBLIC bid_proto gRPC::grpc++ CLI11::CLI11
   PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
-add_executable(balance-id-cli cli_main.cc)
-target_link_libraries(balance-id-cli PRIVATE bid_clients)
-add_executable(balance-id-batch batch_main.cc)
-target_link_libraries(balance-id-batch PRIVATE bid_clients)
+add_executable(balance-id cli/main.cc)
+target_link_libraries(balance-id PRIVATE bid_clients)

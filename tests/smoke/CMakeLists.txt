@@ -1,10 +1,10 @@
 # End-to-end smoke test against the real server on free loopback ports:
 # scripts/grpcurl-smoke.sh (reflection, health, identify) and, when built,
-# the sample clients (CLI over gRPC and REST, batch with resume).
+# the balance-id client (identify over gRPC and REST, cohort with resume).
 if(TARGET balance-id-server)
   set(smoke_clients "")
-  if(TARGET balance-id-cli AND TARGET balance-id-batch)
-    set(smoke_clients $<TARGET_FILE:balance-id-cli> $<TARGET_FILE:balance-id-batch>)
+  if(TARGET balance-id)
+    set(smoke_clients $<TARGET_FILE:balance-id>)
   endif()
   add_test(NAME smoke.grpcurl_and_clients
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.sh

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Cohort throughput from CSV files on disk to summary.csv against one local
+# balance-id-server: generates SUBJECTS x 5 trials x 9000 samples x 4
+# channels (skipped when DIR already holds them), starts the server on
+# free ports with a fresh cache, and times `balance-id cohort`.
+#   cohort_throughput.sh BUILD_DIR [SUBJECTS=1000] [DIR=/tmp/bid-cohort-bench] [extra cohort flags]
+set -euo pipefail
+build="$1"; subjects="${2:-1000}"; dir="${3:-/tmp/bid-cohort-bench-$subjects}"; shift $(( $# < 3 ? $# : 3 ))
+if [ ! -s "$dir/manifest.csv" ]; then
+  echo "generating $subjects subjects in $dir"
+  "$build/bench/clients/bench_clients_make_cohort" "$subjects" 5 9000 "$dir"
+fi
+echo "input: $(du -sh "$dir" | cut -f1) of CSV"
+work="$(mktemp -d)"
+trap 'kill -TERM $server_pid 2>/dev/null; wait $server_pid 2>/dev/null; rm -rf "$work"' EXIT
+"$build/server/balance-id-server" --rest-addr 127.0.0.1:0 --grpc-addr 127.0.0.1:0 \
+  --cache "$work/cache.sqlite" --ports-file "$work/ports.json" >"$work/server.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 1 300); do [ -s "$work/ports.json" ] && break; sleep 0.1; done
+port="$(sed -n 's/.*"grpc": *\([0-9]*\).*/\1/p' "$work/ports.json")"
+start=$(date +%s.%N)
+"$build/clients/balance-id" --grpc "127.0.0.1:$port" cohort --manifest "$dir/manifest.csv" \
+  --out "$work/out" --progress lines "$@"
+end=$(date +%s.%N)
+echo "wall time: $(echo "$end - $start" | bc) s for $subjects subjects"
+echo "summary rows: $(($(wc -l < "$work/out/summary.csv") - 1))"

@@ -1,0 +1,170 @@
+// `balance-id cohort` on a simulated cohort of 50 subjects (5 trials x 9000
+// samples x 4 channels each, CSV files written here) against the real
+// server: killed with SIGKILL halfway, resumed without redoing finished
+// subjects, and its summary equal to per-subject `identify` calls.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <set>
+
+#include "tests/clients/process_util.h"
+#include "tests/clients/reader_test_util.h"
+
+namespace balance::clients {
+namespace {
+
+using testing::Run;
+using testing::RunResult;
+using testing::ServerProcess;
+using testing::Slurp;
+using testing::TempDir;
+
+constexpr int kSubjects = 50, kTrials = 5, kSamples = 9000, kChannels = 4;
+
+// x[t+1] = A x[t] + w[t], w ~ N(0, I): a stable A (spectral radius 0.95),
+// the same for every subject, seeded per subject and trial.
+const double kA[kChannels][kChannels] = {
+    {0.95, 0.10, 0.00, 0.00}, {-0.05, 0.90, 0.00, 0.00}, {0.00, 0.00, 0.80, 0.20}, {0.00, 0.00, -0.10, 0.85}};
+
+void WriteTrial(const std::string& path, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double x[kChannels] = {0, 0, 0, 0};
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fprintf(f, "time[s],q1[rad],q2[rad],dq1[rad/s],dq2[rad/s]\n");
+  for (int t = -200; t < kSamples; ++t) {  // 200 samples of burn-in
+    if (t >= 0) std::fprintf(f, "%.2f,%.9g,%.9g,%.9g,%.9g\n", 0.01 * t, x[0], x[1], x[2], x[3]);
+    double next[kChannels];
+    for (int i = 0; i < kChannels; ++i) {
+      next[i] = normal(rng);
+      for (int j = 0; j < kChannels; ++j) next[i] += kA[i][j] * x[j];
+    }
+    std::copy(next, next + kChannels, x);
+  }
+  std::fclose(f);
+}
+
+std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream h(line);
+    std::string cell;
+    while (std::getline(h, cell, ',')) header.push_back(cell);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream l(line);
+    std::string cell;
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < header.size() && std::getline(l, cell, ','); ++c) row[header[c]] = cell;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<nlohmann::json> JournalLines(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(Slurp(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_object()) lines.push_back(j);
+  }
+  return lines;
+}
+
+TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
+  TempDir dir;
+  ServerProcess server(dir.Path(""));
+  ASSERT_TRUE(server.up()) << "balance-id-server did not start";
+  std::string manifest = "pseudonym,trials,condition\n";
+  for (int s = 1; s <= kSubjects; ++s) {
+    char id[16];
+    std::snprintf(id, sizeof(id), "S%03d", s);
+    std::string trials;
+    for (int k = 1; k <= kTrials; ++k) {
+      const std::string name = std::string(id) + "/trial" + std::to_string(k) + ".csv";
+      std::filesystem::create_directories(dir.Path(id));
+      WriteTrial(dir.Path(name), 1000u * s + k);
+      trials += (k > 1 ? ";" : "") + name;
+    }
+    manifest += std::string(id) + "," + trials + "," + (s % 2 ? "eyes-open" : "eyes-closed") + "\n";
+  }
+  const std::string manifest_path = dir.File("manifest.csv", manifest);
+  const std::string out = dir.Path("out");
+  const std::string journal = out + "/journal.jsonl";
+  const std::vector<std::string> cohort = {BALANCE_ID_BIN, "--grpc", server.grpc(), "cohort", "--manifest",
+                                           manifest_path, "--out", out, "--estimator", "ols", "--window", "2",
+                                           "--streams", "1", "--progress", "lines"};
+
+  // Run 1: SIGKILL once a fifth of the subjects are journaled.
+  const pid_t pid = testing::Spawn(cohort, dir.Path("run1.out"), dir.Path("run1.err"));
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 6000 && JournalLines(journal).size() < kSubjects / 5; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  ASSERT_EQ(testing::Wait(pid), 128 + SIGKILL);
+  const size_t first = JournalLines(journal).size();
+  ASSERT_GE(first, static_cast<size_t>(kSubjects / 5));
+  ASSERT_LT(first, static_cast<size_t>(kSubjects)) << "run 1 finished before it was killed";
+  EXPECT_FALSE(std::filesystem::exists(out + "/summary.csv"));
+
+  // Run 2: the same command resumes.
+  const RunResult second = Run(cohort, dir.Path(""));
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.out.find("skipped        " + std::to_string(first)), std::string::npos) << second.out;
+  const auto lines = JournalLines(journal);
+  std::set<std::string> ids;
+  size_t hits = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["status"], "ok");
+    ids.insert(lines[i]["pseudonym"].get<std::string>());
+    if (i >= first) hits += lines[i].value("cache", std::string()) == "hit";
+  }
+  // Every subject journaled exactly once: none was redone.
+  EXPECT_EQ(ids.size(), static_cast<size_t>(kSubjects));
+  EXPECT_EQ(lines.size(), static_cast<size_t>(kSubjects));
+  // Only the items in flight at the kill (window 2) were computed by the
+  // server but not journaled; they come back as cache hits, nothing else.
+  EXPECT_LE(hits, 2u);
+  // No temp files left behind.
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/subjects")) {
+    EXPECT_EQ(entry.path().extension(), ".json") << entry.path();
+  }
+
+  // The summary equals per-subject identify calls, digit for digit.
+  const auto summary = ReadCsv(Slurp(out + "/summary.csv"));
+  ASSERT_EQ(summary.size(), static_cast<size_t>(kSubjects));
+  for (int s = 0; s < kSubjects; ++s) {
+    const auto& row = summary[s];
+    ASSERT_EQ(row.at("status"), "ok");
+    std::vector<std::string> args = {BALANCE_ID_BIN, "--grpc", server.grpc(), "--csv", "identify", "--estimator", "ols"};
+    for (int k = 1; k <= kTrials; ++k) args.push_back(dir.Path(row.at("pseudonym") + "/trial" + std::to_string(k) + ".csv"));
+    const RunResult single = Run(args, dir.Path(""));
+    ASSERT_EQ(single.code, 0) << single.err;
+    std::map<std::string, std::string> fields;
+    for (const auto& r : ReadCsv(single.out)) fields[r.at("field")] = r.at("value");
+    EXPECT_EQ(row.at("spectral_radius"), fields["diagnostics.spectral_radius"]);
+    EXPECT_EQ(row.at("sample_count"), fields["diagnostics.sample_count"]);
+    for (int i = 0; i < kChannels; ++i) {
+      for (int j = 0; j < kChannels; ++j) {
+        const std::string a = row.at("A_" + std::to_string(i + 1) + "_" + std::to_string(j + 1));
+        ASSERT_EQ(a, fields["closed_loop[" + std::to_string(i) + "][" + std::to_string(j) + "]"]);
+        // And near the simulated A: OLS SE <= sqrt(1 / (N lambda_min)) with
+        // N = 45000 transitions and state variance >= 1: about 0.005; 0.03 is 6 SE.
+        EXPECT_NEAR(std::stod(a), kA[i][j], 0.03) << row.at("pseudonym") << " A(" << i << "," << j << ")";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace balance::clients
