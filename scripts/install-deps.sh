@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libsimdjson-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-grpcio python3-protobuf grpc-proto wrk curl
+  libcli11-dev
 )
 missing=()
 for p in "${packages[@]}"; do
