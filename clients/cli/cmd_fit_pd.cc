@@ -21,13 +21,13 @@ class FitPdCommand final : public Command {
     app.add_option("--direction", direction_, "push direction of every file: pa or ap")
         ->check(CLI::IsMember({"pa", "ap"}));
     t1_ = app.add_option("--t1", t1_s_, "fit window start in s from each trial start (0 = max excursion)")
-              ->check(CLI::NonNegativeNumber);
+              ->check(NonNegativeNumber());
     release_ = app.add_option("--release-time", release_s_, "force-release instant in s from each trial start")
-                   ->check(CLI::PositiveNumber);
-    mass_ = app.add_option("--body-mass-kg", mass_kg_, "body mass")->check(CLI::PositiveNumber);
-    height_ = app.add_option("--body-height-m", height_m_, "body height")->check(CLI::PositiveNumber);
+                   ->check(PositiveNumber());
+    mass_ = app.add_option("--body-mass-kg", mass_kg_, "body mass")->check(PositiveNumber());
+    height_ = app.add_option("--body-height-m", height_m_, "body height")->check(PositiveNumber());
     a_ = app.add_option("--a-per-s2", a_value_, "a given directly (overrides the body)");
-    window_ = app.add_option("--fit-window", window_s_, "fit window length, s")->check(CLI::PositiveNumber);
+    window_ = app.add_option("--fit-window", window_s_, "fit window length, s")->check(PositiveNumber());
     app.add_flag("--joint-refinement", joint_, "refine (p, d, tau) jointly on the equation error");
   }
 

@@ -22,7 +22,7 @@ class FitStrategyCommand final : public Command {
     angles_ = app.add_option("--initial-angles-rad", angles_text_, "released posture ankle,hip, rad");
     phi_ = app.add_option("--phi-rad", phi_value_, "rotation of the weight, rad");
     mu0_ = app.add_option("--initial-mu", mu0_value_, "starting mu in (0, 1)")->check(CLI::Range(0.0, 1.0));
-    sigma0_ = app.add_option("--initial-sigma", sigma0_value_, "starting sigma > 0")->check(CLI::PositiveNumber);
+    sigma0_ = app.add_option("--initial-sigma", sigma0_value_, "starting sigma > 0")->check(PositiveNumber());
     app.add_flag("--single-start", single_start_, "start only from the initial point");
     iterations_ = app.add_option("--max-iterations", iterations_value_, "iteration limit")->check(CLI::Range(1u, 1000u));
   }

@@ -19,8 +19,8 @@ class IdentifyCommand final : public Command {
     recording_.Add(app);
     settings_.AddFlags(app);
     app.add_option("--body-mass-kg", mass_kg_, "with --body-height-m: gains K for this body")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--body-height-m", height_m_, "body height for the gains")->check(CLI::PositiveNumber);
+        ->check(PositiveNumber());
+    app.add_option("--body-height-m", height_m_, "body height for the gains")->check(PositiveNumber());
     app.add_option("--request-out", request_out_, "also write the request as proto3 JSON here");
   }
 

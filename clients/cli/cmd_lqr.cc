@@ -14,12 +14,12 @@ class LqrCommand final : public Command {
     app.add_option("--request", request_file_, "DesignLqrRequest as proto3 JSON (any plant, Q, R)")
         ->check(CLI::ExistingFile);
     case_ = app.add_option("--case", case_value_, "LQR case of Lee 2021 (1 or 2)")->check(CLI::Range(1, 2));
-    mass_ = app.add_option("--body-mass-kg", mass_kg_, "pendulum body mass")->check(CLI::PositiveNumber);
-    height_ = app.add_option("--body-height-m", height_m_, "pendulum body height")->check(CLI::PositiveNumber);
+    mass_ = app.add_option("--body-mass-kg", mass_kg_, "pendulum body mass")->check(PositiveNumber());
+    height_ = app.add_option("--body-height-m", height_m_, "pendulum body height")->check(PositiveNumber());
     domain_ = app.add_option("--domain", domain_value_, "continuous or discrete")
                   ->check(CLI::IsMember({"continuous", "discrete"}));
     period_ = app.add_option("--sample-period", period_s_, "sample period for discrete design, s")
-                  ->check(CLI::PositiveNumber);
+                  ->check(PositiveNumber());
     discretization_ = app.add_option("--discretization", discretization_value_, "semi-implicit-euler or zoh")
                           ->check(CLI::IsMember({"semi-implicit-euler", "zoh"}));
   }

@@ -19,13 +19,13 @@ class SimulateCommand final : public Command {
   void AddOptions(CLI::App& app) override {
     app.add_option("--request", request_file_, "SimulateTrialsRequest as proto3 JSON")->check(CLI::ExistingFile);
     scalar_a_ = app.add_option("--scalar-a", a_, "scalar system x[t+1] = a x[t] + w[t] with this a");
-    noise_ = app.add_option("--process-noise-sd", process_sd_, "scalar: SD of w")->check(CLI::NonNegativeNumber);
+    noise_ = app.add_option("--process-noise-sd", process_sd_, "scalar: SD of w")->check(NonNegativeNumber());
     dip_ = app.add_option("--pendulum-case", dip_case_, "double inverted pendulum with LQR case 1 or 2")
                ->check(CLI::Range(1, 2))
                ->excludes(scalar_a_);
     trials_ = app.add_option("--trials", trial_count_, "number of trials")->check(CLI::Range(1u, 100000u));
     samples_ = app.add_option("--samples", samples_per_trial_, "samples per trial")->check(CLI::Range(2u, 100000000u));
-    period_ = app.add_option("--sample-period", period_s_, "sample period, s")->check(CLI::PositiveNumber);
+    period_ = app.add_option("--sample-period", period_s_, "sample period, s")->check(PositiveNumber());
     seed_ = app.add_option("--seed", seed_value_, "random seed");
     app.add_option("--out-dir", out_dir_, "write trial<k>.csv files here");
   }

@@ -17,8 +17,8 @@ class StrategiesCommand final : public Command {
     sigma_ = app.add_option("--sigma", sigma_value_, "weight of the hip objective");
     phi_ = app.add_option("--phi-rad", phi_value_, "hip angle constraint, rad");
     angles_ = app.add_option("--initial-angles-rad", angles_text_, "ankle,hip initial angles, rad");
-    duration_ = app.add_option("--duration", duration_s_, "response duration, s")->check(CLI::PositiveNumber);
-    period_ = app.add_option("--sample-period", period_s_, "response sample period, s")->check(CLI::PositiveNumber);
+    duration_ = app.add_option("--duration", duration_s_, "response duration, s")->check(PositiveNumber());
+    period_ = app.add_option("--sample-period", period_s_, "response sample period, s")->check(PositiveNumber());
     app.add_flag("--delay-margin", delay_margin_, "include the delay margin");
     app.add_flag("--joint-torques", joint_torques_, "include the joint torques");
   }

@@ -45,7 +45,23 @@ std::string CheckHostPort(const std::string& value) {
   return "";
 }
 
+CLI::Validator NumberAtLeast(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) {
+        double value = 0.0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool number = !text.empty() && ec == std::errc() && end == text.data() + text.size() &&
+                            std::isfinite(value);
+        if (number && (value > 0.0 || (allow_zero && value == 0.0))) return std::string();
+        return "'" + text + "' is not a " + (allow_zero ? "non-negative" : "positive") + " number";
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+
 }  // namespace
+
+CLI::Validator PositiveNumber() { return NumberAtLeast(false); }
+CLI::Validator NonNegativeNumber() { return NumberAtLeast(true); }
 
 CLI::Validator HostPortValidator() {
   return CLI::Validator(

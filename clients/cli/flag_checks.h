@@ -11,6 +11,10 @@
 
 namespace balance::clients {
 
+/// A finite number > 0 (>= 0 for NonNegativeNumber) with no trailing text.
+CLI::Validator PositiveNumber();
+CLI::Validator NonNegativeNumber();
+
 /// host:port (port 1-65535, digits only); IPv6 as [addr]:port.
 CLI::Validator HostPortValidator();
 /// http://host[:port][/] or https://...; a bare host:port means http.

@@ -63,7 +63,7 @@ int Main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->group(group);
   app.add_option("--timeout", global.connection.timeout_s, "per-call deadline in s")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveNumber())
       ->capture_default_str()
       ->group(group);
   app.add_option("--retries", global.connection.retries,

@@ -1,5 +1,7 @@
 #include "clients/cli/recording_flags.h"
 
+#include "clients/cli/flag_checks.h"
+
 namespace balance::clients {
 
 void RecordingFlags::Add(CLI::App& app) {
@@ -11,11 +13,13 @@ void RecordingFlags::Add(CLI::App& app) {
                  "channels by header name (unit optional) or 1-based index, comma-separated "
                  "(default: all but the time column)")
       ->delimiter(',')
+      ->expected(1)  // one value per occurrence: files after it stay positional
+      ->take_all()
       ->group(group);
   app.add_option("--time-column", time_column_, "time column (default: auto-detect; 'none')")
       ->group(group);
   app.add_option("--sample-period", sample_period_s_, "sample period in s (default: from the file)")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveNumber())
       ->group(group);
   app.add_option("--time-tolerance", time_tolerance_,
                  "largest relative deviation of a time step from the mean (default 0.001; phone 0.05)")

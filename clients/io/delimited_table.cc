@@ -1,5 +1,6 @@
 #include "clients/io/delimited_table.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -80,6 +81,17 @@ TableHeader ReadTableHeader(std::string_view text, size_t skip_lines,
   header.names = SplitHeader(line, header.delimiter);
   header.data_offset = next;
   header.data_line = skip_lines + 2;
+  // A first line of numbers is data: the columns are named column1..N.
+  const bool numeric = std::all_of(header.names.begin(), header.names.end(), [](const std::string& name) {
+    double value = 0.0;
+    const auto [stop, ec] = std::from_chars(name.data(), name.data() + name.size(), value);
+    return !name.empty() && ec == std::errc() && stop == name.data() + name.size();
+  });
+  if (numeric) {
+    for (size_t i = 0; i < header.names.size(); ++i) header.names[i] = "column" + std::to_string(i + 1);
+    header.data_offset = offset;
+    header.data_line = skip_lines + 1;
+  }
   for (size_t i = 0; i < header.names.size(); ++i) {
     if (header.names[i].empty()) {
       FailAt(source, skip_lines + 1, "", "header column " + std::to_string(i + 1) + " has no name");
@@ -143,7 +155,9 @@ size_t ParseTableRows(std::string_view text, const TableHeader& header,
           fail_column(c, "is not a finite number");
         }
         p = stop;
-        while (p < end && *p == ' ') ++p;
+        if (!blanks) {
+          while (p < end && *p == ' ') ++p;
+        }
         row[slot[c]] = value;
       } else if (blanks) {
         while (p < end && *p != ' ' && *p != '\t' && *p != '\n' && *p != '\r') ++p;

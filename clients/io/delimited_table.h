@@ -25,7 +25,9 @@ struct TableHeader {
   size_t data_line = 0;
 };
 
-/// Reads the header on the line after `skip_lines` lines. Throws InputError
+/// Reads the header on the line after `skip_lines` lines; a line of numbers
+/// is not a header but the first data line (columns "column1".."columnN").
+/// Throws InputError
 /// (naming `source`) when the text ends before it.
 TableHeader ReadTableHeader(std::string_view text, size_t skip_lines,
                             const std::string& source);

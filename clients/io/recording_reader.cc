@@ -242,10 +242,12 @@ TextRecording ParseRecordingText(std::string_view text, const std::string& sourc
     if (rows < 2) FailAt(source, 0, "", "cannot infer the sample period from fewer than 2 rows");
     const double period = (time_at(rows - 1) - time_at(0)) / static_cast<double>(rows - 1);
     for (size_t r = 1; r < rows; ++r) {
-      const double step = time_at(r) - time_at(r - 1);
-      if (!(step > 0.0)) {
+      if (!(time_at(r) > time_at(r - 1))) {
         FailAt(source, header.data_line + r, header.names[time_index], "time does not increase");
       }
+    }
+    for (size_t r = 1; r < rows; ++r) {
+      const double step = time_at(r) - time_at(r - 1);
       if (std::abs(step - period) > tolerance * period) {
         FailAt(source, header.data_line + r, header.names[time_index],
                "time step differs from the mean sample period by more than " +

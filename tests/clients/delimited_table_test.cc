@@ -34,6 +34,16 @@ TEST(DelimitedTableTest, CrlfQuotedHeaderSelectionAndTrailingBlankLines) {
   EXPECT_EQ(out, (std::vector<double>{1.5}));
 }
 
+TEST(DelimitedTableTest, ANumericFirstLineIsData) {
+  const std::string text = "1 2\n3 4\n";
+  const TableHeader header = ReadTableHeader(text, 0, "f");
+  EXPECT_EQ(header.names, (std::vector<std::string>{"column1", "column2"}));
+  EXPECT_EQ(header.data_line, 1u);
+  std::vector<double> out;
+  EXPECT_EQ(ParseTableRows(text, header, {1, 0}, 0, "f", &out), 2u);
+  EXPECT_EQ(out, (std::vector<double>{2, 1, 4, 3}));
+}
+
 TEST(DelimitedTableTest, DataAfterABlankLineIsAnError) {
   const std::string text = "a,b\n1,2\n\n3,4\n";
   const TableHeader header = ReadTableHeader(text, 0, "f");

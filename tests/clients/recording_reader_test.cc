@@ -87,7 +87,7 @@ TEST(RecordingReaderTest, BdsForcePlateFileMatchesIstreamParse) {
 }
 
 TEST(RecordingReaderTest, XsensExportMatchesIstreamParse) {
-  const std::string path = kData + "/imu_xsens_l5_standing/8-5_lb.txt";
+  const std::string path = kData + "/imu_xsens_l5_standing/12-1_lb.txt";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared Xsens data not present";
   RecordingReadOptions options;
   options.columns = {"Acc_X", "Gyr_Y"};
@@ -103,6 +103,25 @@ TEST(RecordingReaderTest, XsensExportMatchesIstreamParse) {
   }
   // Default selection: every column but PacketCounter.
   EXPECT_EQ(ReadRecordingFiles({path}, {}).channel_count(), 9u);
+}
+
+TEST(RecordingReaderTest, XsensRealPacketLossIsFoundAndTheStandingSegmentReads) {
+  // Trial 8-5 loses wireless packets during the walk: the counter goes
+  // 1932 -> 1934 on file line 1936 (checked with awk); the standing
+  // segment before gait start (831 samples, the data's README) is whole.
+  const std::string path = kData + "/imu_xsens_l5_standing/8-5_lb.txt";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared Xsens data not present";
+  try {
+    ReadRecordingFiles({path}, {});
+    FAIL() << "the packet loss was not detected";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": line 1936, column 'PacketCounter': PacketCounter does not step by one: "
+                     "samples are missing or repeated");
+  }
+  RecordingReadOptions standing;
+  standing.max_samples = 831;
+  EXPECT_EQ(ReadRecordingFiles({path}, standing).trials[0].size(), 831u * 9);
 }
 
 TEST(RecordingReaderTest, XsensMissingSampleIsReportedAtItsLine) {
