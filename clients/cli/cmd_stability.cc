@@ -16,7 +16,7 @@ class StabilityCommand final : public Command {
         ->check(CLI::ExistingFile);
     a_ = app.add_option("--a-per-s2", a_value_, "the pendulum's a = g/h-like constant, s^-2");
     tau_ = app.add_option("--tau", tau_value_, "feedback delay, s")->check(PositiveNumber());
-    app.add_option("--point", points_, "gain point p,d to get roots for (repeatable)")->expected(1)->take_all();
+    app.add_option("--point", points_, "gain point p,d to get roots for (repeatable)")->expected(1)->allow_extra_args(false)->take_all();
     measured_ = app.add_option("--measured", measured_text_, "measured gains p,d");
     roots_ = app.add_option("--roots-per-point", roots_value_, "roots per point")->check(CLI::Range(1, 1000));
     app.add_option("--svg", svg_file_, "also draw the chart and write it to this SVG file");

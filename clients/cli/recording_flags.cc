@@ -14,6 +14,7 @@ void RecordingFlags::Add(CLI::App& app) {
                  "(default: all but the time column)")
       ->delimiter(',')
       ->expected(1)  // one value per occurrence: files after it stay positional
+      ->allow_extra_args(false)
       ->take_all()
       ->group(group);
   app.add_option("--time-column", time_column_, "time column (default: auto-detect; 'none')")

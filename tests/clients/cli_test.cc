@@ -13,7 +13,7 @@
 namespace balance::clients {
 namespace {
 
-using testing::Run;
+using testing::RunToEnd;
 using testing::RunResult;
 using testing::ServerProcess;
 using testing::TempDir;
@@ -22,7 +22,7 @@ const std::string kBin = BALANCE_ID_BIN;
 
 RunResult Cli(const TempDir& dir, std::vector<std::string> args) {
   args.insert(args.begin(), kBin);
-  return Run(args, dir.Path(""));
+  return RunToEnd(args, dir.Path(""));
 }
 
 // The "value" of `field` in field,value CSV output ("" when absent).

@@ -17,7 +17,7 @@
 namespace balance::clients {
 namespace {
 
-using testing::Run;
+using testing::RunToEnd;
 using testing::RunResult;
 using testing::ServerProcess;
 using testing::Slurp;
@@ -118,7 +118,7 @@ TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
   EXPECT_FALSE(std::filesystem::exists(out + "/summary.csv"));
 
   // Run 2: the same command resumes.
-  const RunResult second = Run(cohort, dir.Path(""));
+  const RunResult second = RunToEnd(cohort, dir.Path(""));
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.out.find("skipped        " + std::to_string(first)), std::string::npos) << second.out;
   const auto lines = JournalLines(journal);
@@ -148,7 +148,7 @@ TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
     ASSERT_EQ(row.at("status"), "ok");
     std::vector<std::string> args = {BALANCE_ID_BIN, "--grpc", server.grpc(), "--csv", "identify", "--estimator", "ols"};
     for (int k = 1; k <= kTrials; ++k) args.push_back(dir.Path(row.at("pseudonym") + "/trial" + std::to_string(k) + ".csv"));
-    const RunResult single = Run(args, dir.Path(""));
+    const RunResult single = RunToEnd(args, dir.Path(""));
     ASSERT_EQ(single.code, 0) << single.err;
     std::map<std::string, std::string> fields;
     for (const auto& r : ReadCsv(single.out)) fields[r.at("field")] = r.at("value");

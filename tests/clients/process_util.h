@@ -57,7 +57,7 @@ struct RunResult {
 };
 
 /// Runs argv to completion in `dir` files run.out / run.err.
-inline RunResult Run(const std::vector<std::string>& argv, const std::string& dir) {
+inline RunResult RunToEnd(const std::vector<std::string>& argv, const std::string& dir) {
   RunResult r;
   const pid_t pid = Spawn(argv, dir + "/run.out", dir + "/run.err");
   if (pid < 0) return r;
