@@ -19,7 +19,7 @@ server_pid=$!
 for _ in $(seq 1 300); do [ -s "$work/ports.json" ] && break; sleep 0.1; done
 port="$(sed -n 's/.*"grpc": *\([0-9]*\).*/\1/p' "$work/ports.json")"
 start=$(date +%s.%N)
-"$build/clients/balance-id" --grpc "127.0.0.1:$port" cohort --manifest "$dir/manifest.csv" \
+/usr/bin/time -f "client: %U s user, %S s sys, %e s wall, %M KB max RSS" "$build/clients/balance-id" --grpc "127.0.0.1:$port" cohort --manifest "$dir/manifest.csv" \
   --out "$work/out" --progress lines "$@"
 end=$(date +%s.%N)
 echo "wall time: $(echo "$end - $start" | bc) s for $subjects subjects"

@@ -61,10 +61,7 @@ class CohortCommand final : public Command {
 
     Journal journal(settings_.out_dir + "/journal.jsonl");
     size_t already = 0;
-    for (const auto& s : subjects) {
-      const auto it = journal.entries().find(s.pseudonym);
-      already += it != journal.entries().end() && (it->second.ok || keep_errors_);
-    }
+    for (const auto& s : subjects) already += AlreadyDone(journal, settings_.out_dir, s.pseudonym, keep_errors_);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     const bool bar = progress_ == "bar" || (progress_ == "auto" && tty);
     std::ostringstream sink;

@@ -1,5 +1,7 @@
 #include "clients/cohort/runner.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -100,7 +102,11 @@ class CohortRun {
     std::string json = head.dump();
     json.pop_back();  // '}'
     json += ",\"" + body_key + "\":" + body_json + "}\n";
-    WriteFileAtomically(SubjectResultPath(settings_.out_dir, s.pseudonym), json);
+    // Not flushed to disk per subject (a thousand flushes cost more than the
+    // scoring): a killed client leaves whole files; after a power loss the
+    // journal may name a subject whose file is gone, and AlreadyDone then
+    // has it redone.
+    WriteFileAtomically(SubjectResultPath(settings_.out_dir, s.pseudonym), json, /*durable=*/false);
     journal_.Record(s.pseudonym, entry, cache);
     progress_.Finished(entry.ok);
   }
@@ -244,15 +250,20 @@ std::string SubjectResultPath(const std::string& out_dir, const std::string& pse
   return out_dir + "/subjects/" + pseudonym + ".json";
 }
 
+bool AlreadyDone(const Journal& journal, const std::string& out_dir, const std::string& pseudonym,
+                 bool keep_errors) {
+  const auto it = journal.entries().find(pseudonym);
+  return it != journal.entries().end() && (it->second.ok || keep_errors) &&
+         ::access(SubjectResultPath(out_dir, pseudonym).c_str(), R_OK) == 0;
+}
+
 CohortOutcome RunCohort(const std::vector<CohortSubject>& subjects, const CohortSettings& settings,
                         Journal& journal, bool keep_errors, Progress& progress) {
   CohortOutcome outcome;
   outcome.total = subjects.size();
   std::deque<size_t> pending;
   for (size_t i = 0; i < subjects.size(); ++i) {
-    const auto it = journal.entries().find(subjects[i].pseudonym);
-    const bool done = it != journal.entries().end() && (it->second.ok || keep_errors);
-    if (done) {
+    if (AlreadyDone(journal, settings.out_dir, subjects[i].pseudonym, keep_errors)) {
       ++outcome.skipped;
     } else {
       pending.push_back(i);

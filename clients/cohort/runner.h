@@ -55,7 +55,12 @@ struct CohortOutcome {
 /// <out_dir>/subjects/<pseudonym>.json
 std::string SubjectResultPath(const std::string& out_dir, const std::string& pseudonym);
 
-/// Scores the subjects not already ok in the journal (failed ones are
+/// Whether an earlier run finished the subject: journaled (ok, or failed
+/// with keep_errors) and its result file is there.
+bool AlreadyDone(const Journal& journal, const std::string& out_dir, const std::string& pseudonym,
+                 bool keep_errors);
+
+/// Scores the subjects not AlreadyDone (failed ones are
 /// retried unless keep_errors).
 CohortOutcome RunCohort(const std::vector<CohortSubject>& subjects, const CohortSettings& settings,
                         Journal& journal, bool keep_errors, Progress& progress);

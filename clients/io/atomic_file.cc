@@ -9,7 +9,7 @@
 
 namespace balance::clients {
 
-void WriteFileAtomically(const std::string& path, std::string_view contents) {
+void WriteFileAtomically(const std::string& path, std::string_view contents, bool durable) {
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError(path + ": cannot create the file");
@@ -24,7 +24,7 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
     written += static_cast<size_t>(n);
   }
   // fdatasync: after a crash the renamed file has its contents, not zeros.
-  const bool synced = ::fdatasync(fd) == 0;
+  const bool synced = !durable || ::fdatasync(fd) == 0;
   if (::close(fd) != 0 || !synced || std::rename(temp.c_str(), path.c_str()) != 0) {
     ::unlink(temp.c_str());
     throw InputError(path + ": cannot write the file");
