@@ -29,9 +29,9 @@ struct CohortSettings {
   /// Output directory (subjects/, journal.jsonl, summary.csv).
   std::string out_dir;
   /// Items in flight over all streams (>= streams).
-  int window = 8;
+  int window = 16;
   /// Parallel ScoreCohort streams (each with its own reader thread).
-  int streams = 2;
+  int streams = 4;
   /// Deadline of one stream, s.
   double stream_timeout_s = 24 * 3600.0;
 };
