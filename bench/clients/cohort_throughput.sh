@@ -22,5 +22,5 @@ start=$(date +%s.%N)
 /usr/bin/time -f "client: %U s user, %S s sys, %e s wall, %M KB max RSS" "$build/clients/balance-id" --grpc "127.0.0.1:$port" cohort --manifest "$dir/manifest.csv" \
   --out "$work/out" --progress lines "$@"
 end=$(date +%s.%N)
-echo "wall time: $(echo "$end - $start" | bc) s for $subjects subjects"
+echo "wall time: $(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }') s for $subjects subjects"
 echo "summary rows: $(($(wc -l < "$work/out/summary.csv") - 1))"
