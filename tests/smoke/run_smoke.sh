@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Starts balance-id-server on free ports with a temporary cache, runs
-# scripts/grpcurl-smoke.sh against it, then (when given) the sample clients,
+# scripts/grpcurl-smoke.sh against it, then (when given) the balance-id client,
 # and stops the server with SIGTERM, which must exit 0.
-#   run_smoke.sh REPO_DIR SERVER_BINARY [CLI_BINARY BATCH_BINARY]
+#   run_smoke.sh REPO_DIR SERVER_BINARY [BALANCE_ID_BINARY]
 set -euo pipefail
-repo="$1"; server="$2"; cli="${3:-}"; batch="${4:-}"
+repo="$1"; server="$2"; cli="${3:-}"
 work="$(mktemp -d)"
 server_pid=""
 cleanup() {
@@ -48,46 +48,45 @@ if [ -n "$cli" ]; then
     }' > "$work/trial$k.txt"
   done
   trials=("$work/trial1.txt" "$work/trial2.txt" "$work/trial3.txt")
-  out="$("$cli" identify --grpc "127.0.0.1:$grpc_port" --estimator ols "${trials[@]}")" || fail "cli over gRPC"
-  grep -q "cache: miss" <<<"$out" || { echo "$out"; fail "first CLI call was not a cache miss"; }
-  grep -q "3 trial(s), 4500 samples (1500 per trial) x 2 channel(s), dt = 0.01 s" <<<"$out" || { echo "$out"; fail "CLI recording summary"; }
-  echo "ok: balance-id-cli over gRPC (cache miss)"
-  out2="$("$cli" identify --rest "http://127.0.0.1:$rest_port" --estimator ols "${trials[@]}")" || fail "cli over REST"
-  grep -q "cache: hit" <<<"$out2" || { echo "$out2"; fail "same request over REST was not a cache hit"; }
+  out="$("$cli" --grpc "127.0.0.1:$grpc_port" --csv identify --estimator ols "${trials[@]}")" || fail "balance-id identify over gRPC"
+  grep -q "^metadata.cache,CACHE_STATUS_MISS$" <<<"$out" || { echo "$out"; fail "first identify was not a cache miss"; }
+  grep -q "^diagnostics.sample_count,4500$" <<<"$out" || { echo "$out"; fail "identify sample count"; }
+  echo "ok: balance-id identify over gRPC (cache miss)"
+  out2="$("$cli" --rest "http://127.0.0.1:$rest_port" --csv identify --estimator ols "${trials[@]}")" || fail "identify over REST"
+  grep -q "^metadata.cache,CACHE_STATUS_HIT$" <<<"$out2" || { echo "$out2"; fail "same request over REST was not a cache hit"; }
   # Same numbers over both transports (the cache key ignores the transport).
-  [ "$(grep -A2 'closed-loop' <<<"$out")" = "$(grep -A2 'closed-loop' <<<"$out2")" ] || fail "gRPC and REST answers differ"
-  echo "ok: balance-id-cli over REST (cache hit, same A)"
-  out3="$("$cli" identify --rest "http://127.0.0.1:$rest_port" --rest-json --json --bypass-cache --estimator ols "${trials[@]}")" || fail "cli REST JSON"
-  grep -q '"closedLoop"' <<<"$out3" || fail "CLI --json output"
-  echo "ok: balance-id-cli REST+JSON --json"
+  [ "$(grep '^closed_loop' <<<"$out")" = "$(grep '^closed_loop' <<<"$out2")" ] || fail "gRPC and REST answers differ"
+  echo "ok: balance-id identify over REST (cache hit, same A)"
+  out3="$("$cli" --rest "http://127.0.0.1:$rest_port" --rest-json --json identify --bypass-cache --estimator ols "${trials[@]}")" || fail "identify REST JSON"
+  grep -q '"closedLoop"' <<<"$out3" || fail "identify --json output"
+  echo "ok: balance-id REST+JSON --json"
   set +e
-  "$cli" identify --grpc "127.0.0.1:$grpc_port" --lag 5000 "${trials[0]}" >/dev/null 2>"$work/err.txt"
+  "$cli" --grpc "127.0.0.1:$grpc_port" identify --lag 5000 "${trials[0]}" >/dev/null 2>"$work/err.txt"
   code=$?
   set -e
   [ "$code" -eq 2 ] && grep -q "INVALID_ARGUMENT" "$work/err.txt" || { cat "$work/err.txt"; fail "too-large lag should give INVALID_ARGUMENT (exit 2), got $code"; }
-  echo "ok: balance-id-cli reports INVALID_ARGUMENT"
-fi
+  echo "ok: balance-id reports INVALID_ARGUMENT (exit 2)"
 
-if [ -n "$batch" ]; then
-  printf 'id,files\nsubject-a,trial1.txt;trial2.txt\nsubject-b,trial3.txt\nsubject-c,missing.txt\n' > "$work/manifest.csv"
+  printf 'pseudonym,trials\nsubject-a,trial1.txt;trial2.txt\nsubject-b,trial3.txt\nsubject-c,missing.txt\n' > "$work/manifest.csv"
   set +e
-  "$batch" --grpc "127.0.0.1:$grpc_port" --manifest "$work/manifest.csv" --out "$work/results.jsonl" \
-    --concurrency 2 --estimator ols 2>"$work/batch.log"
+  "$cli" --grpc "127.0.0.1:$grpc_port" cohort --manifest "$work/manifest.csv" --out "$work/cohort" \
+    --window 2 --estimator ols --progress lines >"$work/cohort.out" 2>"$work/cohort.log"
   code=$?
   set -e
-  [ "$code" -eq 2 ] || { cat "$work/batch.log"; fail "batch with one unreadable item should exit 2, got $code"; }
-  [ "$(grep -c '"ok":true' "$work/results.jsonl")" -eq 2 ] || { cat "$work/results.jsonl"; fail "batch: expected 2 ok lines"; }
-  grep -q '"id":"subject-c","ok":false' "$work/results.jsonl" || fail "batch: missing error line for subject-c"
-  if grep -q "subject-" "$work/batch.log"; then fail "batch log mentions subject ids"; fi
-  echo "ok: balance-id-batch scored 2 items, reported 1 error"
-  # Resume: the two finished items are skipped; the failed one is retried.
-  printf 'id,files\nsubject-a,trial1.txt;trial2.txt\nsubject-b,trial3.txt\nsubject-c,trial1.txt\n' > "$work/manifest.csv"
-  "$batch" --grpc "127.0.0.1:$grpc_port" --manifest "$work/manifest.csv" --out "$work/results.jsonl" \
-    --resume --estimator ols 2>"$work/batch2.log" || { cat "$work/batch2.log"; fail "resumed batch"; }
-  grep -q "3 items, 2 already done" "$work/batch2.log" || { cat "$work/batch2.log"; fail "resume did not skip finished items"; }
-  [ "$(grep -c '"ok":true' "$work/results.jsonl")" -eq 3 ] || fail "batch: expected 3 ok lines after resume"
-  echo "ok: balance-id-batch --resume"
+  [ "$code" -eq 1 ] || { cat "$work/cohort.log"; fail "cohort with one unreadable subject should exit 1, got $code"; }
+  [ "$(grep -c '"status":"ok"' "$work/cohort/journal.jsonl")" -eq 2 ] || { cat "$work/cohort/journal.jsonl"; fail "cohort: expected 2 ok subjects"; }
+  grep -q '^subject-c,,error,INVALID_INPUT' "$work/cohort/summary.csv" || { cat "$work/cohort/summary.csv"; fail "cohort: missing error row for subject-c"; }
+  if grep -q "subject-" "$work/cohort.log"; then fail "cohort log mentions subject ids"; fi
+  echo "ok: balance-id cohort scored 2 subjects, reported 1 input error"
+  # Resume: the two finished subjects are skipped; the failed one is retried.
+  printf 'pseudonym,trials\nsubject-a,trial1.txt;trial2.txt\nsubject-b,trial3.txt\nsubject-c,trial1.txt\n' > "$work/manifest.csv"
+  "$cli" --grpc "127.0.0.1:$grpc_port" cohort --manifest "$work/manifest.csv" --out "$work/cohort" \
+    --estimator ols --progress lines >"$work/cohort2.out" 2>"$work/cohort2.log" || { cat "$work/cohort2.log"; fail "resumed cohort"; }
+  grep -q "^skipped *2$" "$work/cohort2.out" || { cat "$work/cohort2.out"; fail "resume did not skip finished subjects"; }
+  [ "$(grep -c ',ok,' "$work/cohort/summary.csv")" -eq 3 ] || fail "cohort: expected 3 ok rows after resume"
+  echo "ok: balance-id cohort resumes"
 fi
+
 
 kill -TERM "$server_pid"
 set +e
