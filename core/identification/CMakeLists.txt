@@ -14,3 +14,8 @@ target_link_libraries(bid_identification PUBLIC bid_common)
 # AVX-512 clones (results stay within rounding of the naive sum; tested).
 set_source_files_properties(lag_products.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
+# Maximum likelihood (EM) and two-step GMM beyond CR(m).
+target_sources(bid_identification PRIVATE
+  gmm_estimator.cc
+  iterative_diagnostics.cc
+  ml_estimator.cc)

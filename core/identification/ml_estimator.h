@@ -1,0 +1,102 @@
+// Maximum-likelihood estimation of the closed loop from noisy multi-trial
+// output, by EM (Shumway & Stoffer 1982) with a steady-state Kalman filter
+// and Rauch-Tung-Striebel smoother. Model (eq. (1) of Lee, Zhang & Hogan
+// 2021 with H = I and white Gaussian noises):
+//   x_{t+1} = A x_t + w_t,  w ~ N(0, Q);   z_t = x_t + v_t,  v ~ N(0, diag r).
+// Unlike CR(m), which discards R(0) to stay unbiased under measurement
+// noise, ML uses every lag and separates v from the dynamics, so it stays
+// precise where sigma_v is as large as the sway (see docs/identification.md).
+//
+// Two parameterisations:
+// * kGeneral: A (n x n), Q (n x n), r (n).
+// * kSemiImplicitEuler: x = [q; qdot] (n = 2p) stepped as the paper's
+//   simulator does (semi-implicit Euler, App. 4):
+//     qdot+ = qdot + dt a,  q+ = q + dt qdot+,  a = F x + u,  u ~ N(0, Sigma_u)
+//   i.e. x+ = (T0 + S F) x + S u with T0 = [I dt I; 0 I], S = [dt^2 I; dt I],
+//   dt = TrialSet::sample_period. For the DIP (p = 2) this leaves
+//   F (2 x 4), Sigma_u (2 x 2 symmetric) and r (4): 15 parameters instead of
+//   36, and a noise Q = S Sigma_u S^T of rank p, which is how the
+//   linearised DIP's torque noise (tau = -K(x + e) + eta) enters.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/identification/iterative_diagnostics.h"
+#include "core/identification/trials.h"
+
+namespace balance::identification {
+
+enum class MlStructure {
+  kGeneral,            ///< A, Q, diagonal R free
+  kSemiImplicitEuler,  ///< A = T0 + S F (header); needs an even n_z
+};
+
+/// Where EM starts; all converge to the same maximum on the paper's DIP.
+enum class MlStart {
+  kOls,  ///< eq. (21)
+  kCr,   ///< CR(start_lags), eq. (9)
+  kGmm,  ///< two-step GMM with start_lags lag equations (gmm_estimator.h)
+};
+
+struct MlOptions {
+  MlStructure structure = MlStructure::kSemiImplicitEuler;
+  MlStart start = MlStart::kCr;
+  /// m of CR(m) / L of GMM for the start.
+  int start_lags = 10;
+  /// Upper bound on EM map evaluations (E-steps), SQUAREM steps included.
+  /// On the paper's DIP at sigma_v = 0.005, 40-1200 were needed.
+  int max_iterations = 3000;
+  /// Converged when one EM step changes every parameter block (A or F; Q or
+  /// Sigma_u; r) by less than tolerance relative to the block's norm.
+  /// EM creeps where the noise is as large as the sway; 1e-6 leaves the
+  /// gains within ~0.1 % of the 1e-8 answer (docs/identification.md).
+  double tolerance = 1e-6;
+  /// SQUAREM extrapolation (Varadhan & Roland 2008, scheme S3, with
+  /// monotone backtracking on the likelihood): about 5x fewer E-steps.
+  bool squarem = true;
+  /// Subtract each trial's mean first (the model is zero-mean).
+  bool remove_mean = true;
+  /// Leave-one-trial-out jackknife: EM re-run on each n_T - 1 subset,
+  /// started at the full-data estimate. Needs n_T >= 2.
+  bool compute_standard_errors = true;
+  /// E-step limit per jackknife replicate (0 = max_iterations).
+  int jackknife_max_iterations = 0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct MlSummary {
+  /// Log-likelihood of the returned parameters (steady-state filter, each
+  /// trial's first sample with the steady-state prediction covariance).
+  double log_likelihood = 0.0;
+  /// E-steps used (each is one filter + smoother pass over every trial).
+  int iterations = 0;
+  bool converged = false;
+  /// Estimated measurement-noise SD per channel, sqrt(r_i).
+  Eigen::VectorXd measurement_noise_sd;
+  /// Process noise: Sigma_u (p x p) for kSemiImplicitEuler, Q for kGeneral.
+  Eigen::MatrixXd process_noise_covariance;
+  /// F (p x n) of kSemiImplicitEuler (empty for kGeneral).
+  Eigen::MatrixXd acceleration_matrix;
+};
+
+struct MlEstimate {
+  Eigen::MatrixXd A;  ///< n_z x n_z, state coordinates (H = I)
+  MlSummary summary;
+  IterativeDiagnostics diagnostics;
+  /// Same meaning as Estimate::standard_errors / jackknife_replicates
+  /// (pass the replicates to JackknifeStandardErrors for derived gains).
+  Eigen::MatrixXd standard_errors;
+  std::vector<Eigen::MatrixXd> jackknife_replicates;
+};
+
+/// Throws InvalidInput for bad options or data (every N_i >= start_lags + 3
+/// and >= 3; n_z even for kSemiImplicitEuler), NumericalFailure when the
+/// start is unusable (e.g. constant channels). Non-convergence is a
+/// kNotConverged warning, not an exception.
+MlEstimate EstimateMl(const TrialSet& data, const MlOptions& options);
+
+}  // namespace balance::identification
