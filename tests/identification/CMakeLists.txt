@@ -9,3 +9,7 @@ bid_add_gtest(identification_tests
     uncertainty_test.cc
   LIBS bid_identification
   LABELS identification)
+bid_add_gtest(identification_ml_gmm_tests
+  SOURCES ml_gmm_test.cc
+  LIBS bid_identification bid_control
+  LABELS identification)
