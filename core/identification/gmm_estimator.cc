@@ -1,5 +1,6 @@
 #include "core/identification/gmm_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -113,7 +114,20 @@ struct GmmFit {
   bool regularized = false, fell_back = false;
 };
 
-GmmFit Fit(const Eigen::MatrixXd& stacked, const GmmOptions& options) {
+// n_eff = n_T^2 / sum_i 1/N_i over the trials kept (all but `left_out`).
+double EffectiveSamples(const Autocorrelation& r, int left_out) {
+  double inverse_lengths = 0.0;
+  int kept = 0;
+  for (int i = 0; i < r.num_trials(); ++i) {
+    if (i == left_out) continue;
+    inverse_lengths += 1.0 / static_cast<double>(r.trial_lengths[i]);
+    ++kept;
+  }
+  return static_cast<double>(kept) * kept / inverse_lengths;
+}
+
+GmmFit Fit(const Eigen::MatrixXd& stacked, double n_eff,
+           const GmmOptions& options) {
   const Eigen::Index n = stacked.rows();
   const int lags = options.lags;
   GmmFit fit;
@@ -124,14 +138,19 @@ GmmFit Fit(const Eigen::MatrixXd& stacked, const GmmOptions& options) {
                        .solution;
   const StepTwo two = SolveWeighted(stacked, lags, fit.first_step, options);
   fit.regularized = two.regularized;
-  if (two.failed ||
+  fit.objective = two.objective;
+  // Hansen's J far above its degrees of freedom means the weight (or the
+  // model) is wrong for these data; on the DIP that is when step two breaks.
+  const double dof = static_cast<double>(n * n) * (lags - 1);
+  const bool implausible_j =
+      lags > 1 && n_eff * two.objective > options.max_j_per_dof * dof;
+  if (two.failed || implausible_j ||
       (SpectralRadius(two.A) >= 1.0 && SpectralRadius(fit.first_step) < 1.0)) {
     fit.A = fit.first_step;
     fit.fell_back = true;
     return fit;
   }
   fit.A = two.A;
-  fit.objective = two.objective;
   return fit;
 }
 
@@ -143,6 +162,9 @@ bool GmmOptions::IsValid(std::string* error) const {
     return false;
   };
   if (lags < 1 || lags > 200) return fail("lags must be in [1, 200]");
+  if (!(std::isfinite(max_j_per_dof) && max_j_per_dof > 0.0)) {
+    return fail("max_j_per_dof must be finite and > 0");
+  }
   if (!(std::isfinite(min_weight_rcond) && min_weight_rcond >= 0.0 &&
         min_weight_rcond < 1.0)) {
     return fail("min_weight_rcond must be finite and in [0, 1)");
@@ -164,21 +186,18 @@ GmmEstimate EstimateGmmFromAutocorrelation(const Autocorrelation& r,
   }
   // Only lags 0..L+1 enter.
   const Eigen::Index cols = r.num_channels * (options.lags + 2);
-  const GmmFit fit = Fit(r.mean.leftCols(cols), options);
+  const double n_eff = EffectiveSamples(r, -1);
+  const GmmFit fit = Fit(r.mean.leftCols(cols), n_eff, options);
   GmmEstimate estimate;
   estimate.A = fit.A;
   estimate.first_step_A = fit.first_step;
-  double inverse_lengths = 0.0;
   long total = 0;
   long shortest = r.trial_lengths.empty() ? 0 : r.trial_lengths[0];
   for (long length : r.trial_lengths) {
-    inverse_lengths += 1.0 / static_cast<double>(length);
     total += length;
     shortest = std::min(shortest, length);
   }
-  const double n_eff =
-      static_cast<double>(r.num_trials()) * r.num_trials() / inverse_lengths;
-  estimate.j_statistic = fit.fell_back ? 0.0 : n_eff * fit.objective;
+  estimate.j_statistic = n_eff * fit.objective;
 
   IterativeDiagnostics& d = estimate.diagnostics;
   d.eigenvalues = estimate.A.eigenvalues();
@@ -188,13 +207,15 @@ GmmEstimate EstimateGmmFromAutocorrelation(const Autocorrelation& r,
   d.min_trial_samples = static_cast<int>(shortest);
   if (fit.regularized) {
     d.AddWarning(IterativeWarningCode::kWeightRegularized,
-                 "the moment covariance was ill-conditioned (rcond below "
-                 "min_weight_rcond); a ridge was added before inverting it");
+                 "the moment covariance was ill-conditioned: eigenvalues "
+                 "below min_weight_rcond * lambda_max were raised to it");
   }
   if (fit.fell_back) {
     d.AddWarning(IterativeWarningCode::kWeightFallback,
                  "the weighted (step-two) estimate was not usable (weight not "
-                 "positive definite or estimate unstable); CR(L) is returned");
+                 "positive definite, Hansen's J above max_j_per_dof times its "
+                 "degrees of freedom, or estimate unstable); CR(L) is "
+                 "returned");
   }
   if (d.spectral_radius >= 1.0) {
     d.AddWarning(IterativeWarningCode::kUnstableEstimate,
@@ -204,7 +225,8 @@ GmmEstimate EstimateGmmFromAutocorrelation(const Autocorrelation& r,
   if (options.compute_standard_errors && r.num_trials() >= 2) {
     for (int j = 0; j < r.num_trials(); ++j) {
       estimate.jackknife_replicates.push_back(
-          Fit(r.MeanWithout(j).leftCols(cols), options).A);
+          Fit(r.MeanWithout(j).leftCols(cols), EffectiveSamples(r, j), options)
+              .A);
     }
     Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(fit.A.rows(), fit.A.cols());
     for (const auto& a : estimate.jackknife_replicates) mean += a;

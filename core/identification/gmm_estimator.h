@@ -38,6 +38,12 @@ struct GmmOptions {
   /// weighted estimate is unstable while CR(L) is not, CR(L) is returned
   /// (kWeightFallback).
   double min_weight_rcond = 1e-10;
+  /// CR(L) is also returned (kWeightFallback) when Hansen's J exceeds
+  /// max_j_per_dof * n_z^2 (L - 1): under the model J ~ chi^2 with that many
+  /// degrees of freedom, so J/dof > 2 has p < 1e-12 at the DIP's 144. On 10
+  /// simulated DIP data sets J/dof was 0.9-1.4, and 3.3 on the one where
+  /// step two broke (e_K 41 %).
+  double max_j_per_dof = 2.0;
   /// Leave-one-trial-out jackknife (weight re-estimated per replicate from
   /// the kept per-trial autocorrelations; no second pass over the data).
   bool compute_standard_errors = true;
@@ -51,8 +57,8 @@ struct GmmEstimate {
   Eigen::MatrixXd first_step_A;
   /// Hansen's J = n_eff g^T C^{-1} g at \hat A, n_eff = n_T^2 / sum_i 1/N_i
   /// (the trial average of R^(i) has covariance C / n_eff); approximately
-  /// chi^2 with n_z^2 (L - 1) degrees of freedom under the model. 0 after a
-  /// fallback.
+  /// chi^2 with n_z^2 (L - 1) degrees of freedom under the model. Of the
+  /// step-two fit, also when it was rejected; 0 when step two failed.
   double j_statistic = 0.0;
   IterativeDiagnostics diagnostics;
   /// Same meaning as Estimate::standard_errors / jackknife_replicates.

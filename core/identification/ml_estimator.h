@@ -51,8 +51,9 @@ struct MlOptions {
   int max_iterations = 3000;
   /// Converged when one EM step changes every parameter block (A or F; Q or
   /// Sigma_u; r) by less than tolerance relative to the block's norm.
-  /// EM creeps where the noise is as large as the sway; 1e-6 leaves the
-  /// gains within ~0.1 % of the 1e-8 answer (docs/identification.md).
+  /// EM creeps where the noise is as large as the sway; on the paper's DIP
+  /// (case 1, sigma_v = 0.005) 1e-6 took 340-420 E-steps and its e_K was
+  /// within 0.06 percentage points of tolerance 1e-8 (8000-20000 E-steps).
   double tolerance = 1e-6;
   /// SQUAREM extrapolation (Varadhan & Roland 2008, scheme S3, with
   /// monotone backtracking on the likelihood): about 5x fewer E-steps.

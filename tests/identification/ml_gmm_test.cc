@@ -206,6 +206,26 @@ TEST(GmmEstimator, ConsistentAndNoWorseThanCrUnderMeasurementNoise) {
   EXPECT_LT(gmm_sq, 1.1 * cr_sq);
 }
 
+TEST(GmmEstimator, FallsBackToCrWithAWarningWhenJIsImplausible) {
+  testing::LinearSystemSpec spec;
+  spec.A = TwoByTwo(0.9, 0.1, -0.1, 0.8);
+  spec.measurement_sd = 1.0;
+  const TrialSet data = testing::SimulateTrials(spec, 3, 3000, 21);
+  GmmOptions options;
+  const GmmEstimate normal = EstimateGmm(data, options);
+  // Under the model J ~ chi^2(n_z^2 (L - 1) = 36): its 1e-6 tail is ~90.
+  EXPECT_GT(normal.j_statistic, 0.0);
+  EXPECT_LT(normal.j_statistic, 90.0);
+  EXPECT_FALSE(normal.diagnostics.HasWarning(IterativeWarningCode::kWeightFallback));
+  options.max_j_per_dof = 1e-9;  // any J is now implausible
+  const GmmEstimate fallback = EstimateGmm(data, options);
+  EXPECT_TRUE(fallback.diagnostics.HasWarning(IterativeWarningCode::kWeightFallback));
+  EstimatorOptions eo;
+  eo.compute_standard_errors = false;
+  // Exactly CR(10), computed by the CR code path (rounding only).
+  EXPECT_LT((fallback.A - EstimateCr(data, eo).A).norm(), 1e-10);
+}
+
 // ---- The paper's DIP simulation (same setup as bench/reproduction). ----
 
 struct DipErrors {
