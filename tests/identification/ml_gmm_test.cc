@@ -282,7 +282,8 @@ TEST(MlEstimator, BeatsCr10WhereMeasurementNoiseIsAsLargeAsTheSway) {
   // Acceptance: at sigma_e = 0.01, sigma_v = 0.005 (the cell where CR(10)
   // gives e_K ~ 30 % in case 1), mean over seeds of ML e_K <= 5 % and ML
   // better than CR(10) on both e_A and e_K, in both LQR cases. Two seeds
-  // keep this under ~10 s; docs/identification.md has the 10-seed table.
+  // keep this under ~10 s; docs/identification.md has the 5-seed table
+  // (bench/identification/ml_gmm_accuracy).
   for (int case_number : {1, 2}) {
     const control::LeePaperCase c = control::MakeLeePaperCase(case_number);
     DipErrors ml_mean, cr_mean;
