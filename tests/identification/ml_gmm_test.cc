@@ -112,6 +112,46 @@ TEST(MlEstimator, RecoversMeasurementAndProcessNoise) {
   EXPECT_LT((ml.summary.acceleration_matrix - f).norm(), 0.05 * f.norm());
 }
 
+TEST(MlEstimator, JackknifeErrorsMatchTheMonteCarloSpread) {
+  const double dt = 0.01;
+  const Eigen::RowVector2d f(-40.0, -8.0);
+  auto simulate = [&](std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    TrialSet data;
+    data.sample_period = dt;
+    for (int i = 0; i < 4; ++i) {
+      data.trials.push_back(SimulateSemiImplicit(f, 1.0, 0.004, dt, 5000, rng));
+    }
+    return data;
+  };
+  MlOptions options;
+  options.compute_standard_errors = false;
+  const int seeds = 8;
+  std::vector<Eigen::MatrixXd> estimates;
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(2, 2);
+  for (int s = 0; s < seeds; ++s) {
+    estimates.push_back(EstimateMl(simulate(500 + s), options).A);
+    mean += estimates.back() / seeds;
+  }
+  Eigen::MatrixXd var = Eigen::MatrixXd::Zero(2, 2);
+  for (const auto& a : estimates) {
+    var += (a - mean).array().square().matrix() / (seeds - 1);
+  }
+  options.compute_standard_errors = true;
+  const MlEstimate ml = EstimateMl(simulate(500), options);
+  ASSERT_EQ(ml.jackknife_replicates.size(), 4u);
+  EXPECT_FALSE(ml.diagnostics.HasWarning(IterativeWarningCode::kJackknifeNotConverged));
+  // Same definition as the CR jackknife (a second implementation).
+  EXPECT_LT((ml.standard_errors - JackknifeStandardErrors(ml.jackknife_replicates)).norm(),
+            1e-15);
+  // A jackknife over 4 trials has 3 degrees of freedom (~40 % relative SD
+  // per entry) and an 8-seed SD ~25 %; over the 2 x 2 entries the norms
+  // agree within [0.4, 2.5] unless the replicates are wrong (e.g. not re-fit).
+  const double ratio = ml.standard_errors.norm() / var.cwiseSqrt().norm();
+  EXPECT_GT(ratio, 0.4);
+  EXPECT_LT(ratio, 2.5);
+}
+
 TEST(MlEstimator, AgreesWithOlsWithoutMeasurementNoise) {
   testing::LinearSystemSpec spec;
   spec.A = TwoByTwo(0.9, 0.1, -0.1, 0.8);
