@@ -34,7 +34,8 @@ enum class MlStructure {
   kSemiImplicitEuler,  ///< A = T0 + S F (header); needs an even n_z
 };
 
-/// Where EM starts; all converge to the same maximum on the paper's DIP.
+/// Where EM starts (on a case-2 DIP data set all three reach the same
+/// maximum, tests/identification/ml_gmm_test.cc).
 enum class MlStart {
   kOls,  ///< eq. (21)
   kCr,   ///< CR(start_lags), eq. (9)
