@@ -16,10 +16,9 @@ COPY . .
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DBALANCE_ID_BUILD_TESTS=OFF -DBALANCE_ID_BUILD_BENCH=OFF \
  && cmake --build /build -j"$(nproc)" \
-      --target balance-id-server balance-id-cli balance-id-batch \
+      --target balance-id-server balance-id \
  && mkdir -p /out/bin \
- && cp /build/server/balance-id-server /build/clients/balance-id-cli \
-       /build/clients/balance-id-batch /out/bin/ \
+ && cp /build/server/balance-id-server /build/clients/balance-id /out/bin/ \
  && for lib in $(ldd /out/bin/* | awk '/=> \//{print $3}' | sort -u); do \
       real="$(readlink -f "$lib")"; \
       dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null \

@@ -85,6 +85,9 @@ void ServerApp::Shutdown(std::chrono::milliseconds grace) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   rest_.Stop();
+  // Results still queued for the background cache writer reach the file
+  // before the process exits.
+  cache_->Flush();
 }
 
 }  // namespace balance::server

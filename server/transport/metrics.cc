@@ -94,6 +94,12 @@ std::string Metrics::Render(const BalanceService& service) const {
   out += "# HELP balance_cache_storage_errors_total SQLite failures seen by the cache.\n";
   out += "# TYPE balance_cache_storage_errors_total counter\n";
   Line(&out, "balance_cache_storage_errors_total %llu", static_cast<unsigned long long>(s.errors));
+  out += "# HELP balance_cache_dropped_total Results not queued for storage (write queue full).\n";
+  out += "# TYPE balance_cache_dropped_total counter\n";
+  Line(&out, "balance_cache_dropped_total %llu", static_cast<unsigned long long>(s.dropped));
+  out += "# HELP balance_cache_queued_bytes Result bytes waiting for the background writer.\n";
+  out += "# TYPE balance_cache_queued_bytes gauge\n";
+  Line(&out, "balance_cache_queued_bytes %llu", static_cast<unsigned long long>(s.queued_bytes));
   out += "# HELP balance_cache_evictions_total Entries evicted (size cap or TTL).\n";
   out += "# TYPE balance_cache_evictions_total counter\n";
   Line(&out, "balance_cache_evictions_total %llu", static_cast<unsigned long long>(s.evictions));

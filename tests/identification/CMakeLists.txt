@@ -9,6 +9,11 @@ bid_add_gtest(identification_tests
     uncertainty_test.cc
   LIBS bid_identification
   LABELS identification)
+if(TARGET identification_tests)
+  # The shared recordings sit beside the repository (read in place).
+  target_compile_definitions(identification_tests PRIVATE
+    BALANCE_ID_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+endif()
 bid_add_gtest(lag_products_isa_tests
   SOURCES lag_products_isa_test.cc
   LIBS bid_identification

@@ -1,7 +1,7 @@
 // Real quiet-standing recordings: force-plate COP of Santos & Duarte (2016),
 // "A public data set of human balance evaluations", PeerJ 4:e2648 (CC BY 4.0),
-// copies in /work/shared/data/bds_santos2016 (override the folder with
-// BALANCE_ID_BDS_DIR). SKIPPED when the files are absent: nothing here is
+// copies in ../shared/data/bds_santos2016 beside the repository (override the
+// folder with BALANCE_ID_BDS_DIR). SKIPPED when the files are absent: nothing here is
 // needed for the suite to pass on a clean clone.
 //
 // There is no ground truth for a real subject, so the checks are the ones a
@@ -27,7 +27,7 @@ namespace {
 
 std::filesystem::path DataDir() {
   if (const char* dir = std::getenv("BALANCE_ID_BDS_DIR")) return dir;
-  return "/work/shared/data/bds_santos2016";
+  return std::filesystem::path(BALANCE_ID_SHARED_DATA) / "bds_santos2016";
 }
 
 // Reads COPx (anterior-posterior) and COPy (medio-lateral), columns 8-9 of
