@@ -70,6 +70,34 @@ inline std::string CheckMessage(const std::string& function,
   return out;
 }
 
+// Splits an IsValid message that starts with the offending field
+// ("m must be >= 0", "window.fit_duration_s must be finite") into the field
+// and the rule. Returns an empty field when the message starts otherwise
+// ("m1, l1 and g must be finite", "tau_min_s and tau_max_s must ...").
+inline std::pair<std::string, std::string> SplitLeadingField(
+    const std::string& message) {
+  auto is_start = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+  };
+  auto is_field = [&](char c) {
+    return is_start(c) || (c >= '0' && c <= '9') || c == '.' || c == '[' ||
+           c == ']';
+  };
+  std::size_t end = 0;
+  if (message.empty() || !is_start(message[0])) return {"", message};
+  while (end < message.size() && is_field(message[end])) ++end;
+  if (end + 1 >= message.size() || message[end] != ' ' ||
+      message[end - 1] == '.') {
+    return {"", message};
+  }
+  const std::string rest = message.substr(end + 1);
+  if (!(rest[0] >= 'a' && rest[0] <= 'z') || rest.rfind("and ", 0) == 0 ||
+      rest.rfind("or ", 0) == 0) {
+    return {"", message};
+  }
+  return {message.substr(0, end), rest};
+}
+
 }  // namespace internal
 
 /// Thrown for every violated precondition of a core function.
@@ -133,6 +161,22 @@ inline void Require(bool condition, const char* function, const First& first,
   if (!condition) {
     throw InvalidInput(function, "", internal::Concat(first, parts...));
   }
+}
+
+/// Throws InvalidInput unless value.IsValid(&error) (an Options or
+/// parameter struct). IsValid messages start with the offending field, which
+/// becomes a member of `argument` ("options.m"); a message that starts
+/// otherwise names `argument` itself. what() reads "function: options.m must
+/// be >= 0".
+template <typename Validated>
+inline void RequireValid(const Validated& value, const char* function,
+                         const Argument& argument = Argument("options")) {
+  std::string error;
+  if (value.IsValid(&error)) return;
+  auto [field, rule] = internal::SplitLeadingField(error);
+  throw InvalidInput(
+      function, field.empty() ? argument.path() : argument.Member(field).path(),
+      std::move(rule));
 }
 
 /// True when every coefficient is finite (no NaN, no Inf).

@@ -14,20 +14,22 @@ Eigen::MatrixXd PseudoInverseSolve(const char* function, const Eigen::MatrixXd& 
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(B);
   const auto& s = svd.singularValues();
   Require(s.size() == B.cols() && s(s.size() - 1) > 1e-12 * s(0), function,
-          "B must have full column rank");
+          Argument("B"), "must have full column rank");
   return B.completeOrthogonalDecomposition().solve(Y);
 }
 
 void CheckGainInputs(const char* function, const Eigen::MatrixXd& A,
                      const Eigen::MatrixXd& B, const Eigen::MatrixXd& A_cl) {
   const auto n = A.rows();
-  Require(n > 0 && A.cols() == n, function, "A must be square and non-empty");
+  Require(n > 0 && A.cols() == n, function, Argument("A"),
+          "must be square and non-empty");
   Require(B.rows() == n && B.cols() > 0 && B.cols() <= n, function,
-          "B must be n_x x n_u with 0 < n_u <= n_x");
-  Require(A_cl.rows() == n && A_cl.cols() == n, function,
-          "A_cl_hat must have the size of A");
-  Require(AllFinite(A) && AllFinite(B), function, "A and B must be finite");
-  Require(AllFinite(A_cl), function, "A_cl_hat must be finite");
+          Argument("B"), "must be n_x x n_u with 0 < n_u <= n_x");
+  Require(A_cl.rows() == n && A_cl.cols() == n, function, Argument("A_cl_hat"),
+          "must have the size of A");
+  Require(AllFinite(A), function, Argument("A"), "must be finite");
+  Require(AllFinite(B), function, Argument("B"), "must be finite");
+  Require(AllFinite(A_cl), function, Argument("A_cl_hat"), "must be finite");
 }
 
 }  // namespace
@@ -35,7 +37,7 @@ void CheckGainInputs(const char* function, const Eigen::MatrixXd& A,
 Eigen::MatrixXd ImposeKinematicRows(const Eigen::Ref<const Eigen::MatrixXd>& A_cl) {
   const auto n = A_cl.rows();
   Require(n > 0 && A_cl.cols() == n && n % 2 == 0, "ImposeKinematicRows",
-          "A_cl must be square with an even, non-zero size");
+          Argument("A_cl"), "must be square with an even, non-zero size");
   Eigen::MatrixXd out = A_cl;
   const auto h = n / 2;
   out.topRows(h).setZero();
@@ -48,7 +50,8 @@ Eigen::MatrixXd EstimateGainContinuous(const Eigen::Ref<const Eigen::MatrixXd>& 
                                        const Eigen::Ref<const Eigen::MatrixXd>& A_cl_c_hat) {
   constexpr const char* kFn = "EstimateGainContinuous";
   CheckGainInputs(kFn, A_c, B_c, A_cl_c_hat);
-  Require(A_c.rows() % 2 == 0, kFn, "state size must be even (positions then velocities)");
+  Require(A_c.rows() % 2 == 0, kFn, Argument("A"),
+          "must have an even state size (positions then velocities)");
   return PseudoInverseSolve(kFn, B_c, A_c - ImposeKinematicRows(A_cl_c_hat));  // eq. (13)
 }
 
@@ -73,12 +76,13 @@ ContinuousGainEstimate EstimateContinuousGainFromDiscrete(
 double RelativeSpectralError(const Eigen::Ref<const Eigen::MatrixXd>& truth,
                              const Eigen::Ref<const Eigen::MatrixXd>& estimate) {
   constexpr const char* kFn = "RelativeSpectralError";
-  Require(truth.rows() == estimate.rows() && truth.cols() == estimate.cols() &&
-              truth.size() > 0,
-          kFn, "truth and estimate must be non-empty and the same size");
-  Require(AllFinite(truth) && AllFinite(estimate), kFn, "matrices must be finite");
+  Require(truth.size() > 0, kFn, Argument("truth"), "must be non-empty");
+  Require(truth.rows() == estimate.rows() && truth.cols() == estimate.cols(),
+          kFn, Argument("estimate"), "must have the size of truth");
+  Require(AllFinite(truth), kFn, Argument("truth"), "must be finite");
+  Require(AllFinite(estimate), kFn, Argument("estimate"), "must be finite");
   const double denominator = Eigen::JacobiSVD<Eigen::MatrixXd>(truth).singularValues()(0);
-  Require(denominator > 0.0, kFn, "truth must be non-zero");
+  Require(denominator > 0.0, kFn, Argument("truth"), "must be non-zero");
   return Eigen::JacobiSVD<Eigen::MatrixXd>(truth - estimate).singularValues()(0) / denominator;
 }
 

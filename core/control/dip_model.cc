@@ -10,8 +10,7 @@ namespace balance::control {
 namespace {
 
 void CheckParameters(const char* function, const DipParameters& p) {
-  std::string error;
-  Require(p.IsValid(&error), function, "invalid DipParameters: ", error);
+  RequireValid(p, function, Argument("p"));
 }
 
 // de Leva 1996, Table 4, males: mass fraction of body mass, segment length
@@ -60,9 +59,9 @@ DipParameters DipParameters::Table1() { return DipParameters{}; }
 DipParameters DipParameters::FromBodyMassAndHeight(double mass_kg, double height_m) {
   constexpr const char* kFn = "DipParameters::FromBodyMassAndHeight";
   Require(std::isfinite(mass_kg) && mass_kg >= 10.0 && mass_kg <= 400.0, kFn,
-          "mass_kg must be in [10, 400]");
+          Argument("mass_kg"), "must be in [10, 400]");
   Require(std::isfinite(height_m) && height_m >= 0.5 && height_m <= 2.6, kFn,
-          "height_m must be in [0.5, 2.6]");
+          Argument("height_m"), "must be in [0.5, 2.6]");
   const double s = height_m / kReferenceStatureM;  // length scale
   const double mm = s / 1000.0;
   // Link 1, positions measured upward from the ankle joint centre.
@@ -114,7 +113,7 @@ bool DipParameters::IsValid(std::string* error) const {
 
 Eigen::Matrix2d DipMassMatrix(const DipParameters& p, const Eigen::Vector2d& q) {
   CheckParameters("DipMassMatrix", p);
-  Require(AllFinite(q), "DipMassMatrix", "q must be finite");
+  Require(AllFinite(q), "DipMassMatrix", Argument("q"), "must be finite");
   const double cos2 = std::cos(q(1));
   Eigen::Matrix2d M;
   M(0, 0) = p.j1 + p.m1 * p.c1 * p.c1 + p.j2 +
@@ -127,7 +126,8 @@ Eigen::Matrix2d DipMassMatrix(const DipParameters& p, const Eigen::Vector2d& q) 
 Eigen::Vector2d DipCoriolis(const DipParameters& p, const Eigen::Vector2d& q,
                             const Eigen::Vector2d& qdot) {
   CheckParameters("DipCoriolis", p);
-  Require(AllFinite(q) && AllFinite(qdot), "DipCoriolis", "q and qdot must be finite");
+  Require(AllFinite(q), "DipCoriolis", Argument("q"), "must be finite");
+  Require(AllFinite(qdot), "DipCoriolis", Argument("qdot"), "must be finite");
   const double h = p.m2 * p.l1 * p.c2 * std::sin(q(1));
   return Eigen::Vector2d(-h * (2.0 * qdot(0) * qdot(1) + qdot(1) * qdot(1)),
                          h * qdot(0) * qdot(0));
@@ -135,7 +135,7 @@ Eigen::Vector2d DipCoriolis(const DipParameters& p, const Eigen::Vector2d& q,
 
 Eigen::Vector2d DipGravity(const DipParameters& p, const Eigen::Vector2d& q) {
   CheckParameters("DipGravity", p);
-  Require(AllFinite(q), "DipGravity", "q must be finite");
+  Require(AllFinite(q), "DipGravity", Argument("q"), "must be finite");
   const double s12 = std::sin(q(0) + q(1));
   return Eigen::Vector2d(-p.g * ((p.m1 * p.c1 + p.m2 * p.l1) * std::sin(q(0)) + p.m2 * p.c2 * s12),
                          -p.g * p.m2 * p.c2 * s12);
@@ -143,14 +143,14 @@ Eigen::Vector2d DipGravity(const DipParameters& p, const Eigen::Vector2d& q) {
 
 Eigen::Vector2d DipAcceleration(const DipParameters& p, const Eigen::Vector2d& q,
                                 const Eigen::Vector2d& qdot, const Eigen::Vector2d& tau) {
-  Require(AllFinite(tau), "DipAcceleration", "tau must be finite");
+  Require(AllFinite(tau), "DipAcceleration", Argument("tau"), "must be finite");
   const Eigen::Matrix2d M = DipMassMatrix(p, q);
   return M.llt().solve(tau - DipCoriolis(p, q, qdot) - DipGravity(p, q));
 }
 
 Eigen::Vector4d DipStateDerivative(const DipParameters& p, const Eigen::Vector4d& x,
                                    const Eigen::Vector2d& tau) {
-  Require(AllFinite(x), "DipStateDerivative", "x must be finite");
+  Require(AllFinite(x), "DipStateDerivative", Argument("x"), "must be finite");
   Eigen::Vector4d xdot;
   xdot << x.tail<2>(), DipAcceleration(p, x.head<2>(), x.tail<2>(), tau);
   return xdot;
@@ -182,7 +182,7 @@ LinearModel LinearizeDipUpright(const DipParameters& p) {
 
 LqrWeights LeePaperLqrWeights(int case_number) {
   Require(case_number == 1 || case_number == 2, "LeePaperLqrWeights",
-          "case_number must be 1 or 2");
+          Argument("case_number"), "must be 1 or 2");
   LqrWeights w;
   w.Q = Eigen::MatrixXd::Identity(4, 4);
   w.R = case_number == 1 ? Eigen::MatrixXd(Eigen::Vector2d(5.0, 0.2).asDiagonal())

@@ -1,8 +1,9 @@
 #include "core/control/dip_simulator.h"
 
-#include <cmath>
-
 #include <Eigen/Dense>
+#include <cmath>
+#include <string>
+#include <utility>
 
 #include "core/common/check.h"
 #include "core/control/discretization.h"
@@ -65,8 +66,9 @@ Eigen::Matrix4d StationaryCovariance(const DipParameters& p, const Eigen::Matrix
       ContinuousToDiscrete(LinearizeDipUpright(p), o.dt, DiscretizationMethod::kSemiImplicitEuler);
   const Eigen::MatrixXd A_cl = d.A - d.B * K;
   const double rho = Eigen::EigenSolver<Eigen::MatrixXd>(A_cl, false).eigenvalues().cwiseAbs().maxCoeff();
-  Require(rho < 1.0, "SimulateDip",
-          "initial_condition STATIONARY needs K to stabilise the linearised model");
+  Require(rho < 1.0, "SimulateDip", Argument("K"),
+          "must stabilise the linearised model for initial_condition "
+          "STATIONARY");
   const Eigen::MatrixXd noise =
       d.B * (o.sensory_noise_sd * o.sensory_noise_sd * K * K.transpose() +
              o.motor_noise_sd * o.motor_noise_sd * Eigen::Matrix2d::Identity()) *
@@ -133,7 +135,7 @@ const char* ToString(DipDynamicsModel model) {
 }
 
 bool DipSimulationOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* message) {
+  auto fail = [error](const std::string& message) {
     if (error != nullptr) *error = message;
     return false;
   };
@@ -141,9 +143,13 @@ bool DipSimulationOptions::IsValid(std::string* error) const {
   if (num_samples < 1 || num_samples > 100'000'000) return fail("num_samples must be in [1, 1e8]");
   if (num_trials < 1 || num_trials > 100'000) return fail("num_trials must be in [1, 1e5]");
   if (burn_in_samples < 0) return fail("burn_in_samples must be >= 0");
-  for (double s : {sensory_noise_sd, motor_noise_sd, measurement_noise_sd}) {
-    if (!std::isfinite(s) || s < 0.0) {
-      return fail("sensory_noise_sd, motor_noise_sd and measurement_noise_sd must be finite and >= 0");
+  const std::pair<const char*, double> noise[] = {
+      {"sensory_noise_sd", sensory_noise_sd},
+      {"motor_noise_sd", motor_noise_sd},
+      {"measurement_noise_sd", measurement_noise_sd}};
+  for (const auto& [name, sd] : noise) {
+    if (!std::isfinite(sd) || sd < 0.0) {
+      return fail(std::string(name) + " must be finite and >= 0");
     }
   }
   if (!initial_state.allFinite()) return fail("initial_state must be finite");
@@ -161,11 +167,10 @@ std::vector<Eigen::MatrixXd> SimulateDip(const DipParameters& parameters,
                                          const Eigen::Ref<const Eigen::MatrixXd>& K,
                                          const DipSimulationOptions& options) {
   constexpr const char* kFn = "SimulateDip";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "invalid options: ", error);
-  Require(parameters.IsValid(&error), kFn, "invalid DipParameters: ", error);
-  Require(K.rows() == 2 && K.cols() == 4, kFn, "K must be 2 x 4");
-  Require(AllFinite(K), kFn, "K must be finite");
+  RequireValid(options, kFn);
+  RequireValid(parameters, kFn, Argument("parameters"));
+  Require(K.rows() == 2 && K.cols() == 4, kFn, Argument("K"), "must be 2 x 4");
+  Require(AllFinite(K), kFn, Argument("K"), "must be finite");
   const Eigen::Matrix<double, 2, 4> gain = K;
   Eigen::Matrix4d chol;
   const Eigen::Matrix4d* chol_ptr = nullptr;

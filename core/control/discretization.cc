@@ -13,18 +13,21 @@ namespace {
 void CheckModel(const char* function, const LinearModel& m, double dt,
                 DiscretizationMethod method) {
   const auto n = m.A.rows();
-  Require(n > 0 && m.A.cols() == n, function, "A must be square and non-empty");
-  Require(m.B.size() == 0 || m.B.rows() == n, function,
-          "B must have as many rows as A (or be empty)");
-  Require(AllFinite(m.A), function, "A must be finite");
-  Require(AllFinite(m.B), function, "B must be finite");
-  Require(std::isfinite(dt) && dt > 0.0, function, "dt must be finite and > 0");
+  Require(n > 0 && m.A.cols() == n, function, Argument("A"),
+          "must be square and non-empty");
+  Require(m.B.size() == 0 || m.B.rows() == n, function, Argument("B"),
+          "must have as many rows as A (or be empty)");
+  Require(AllFinite(m.A), function, Argument("A"), "must be finite");
+  Require(AllFinite(m.B), function, Argument("B"), "must be finite");
+  Require(std::isfinite(dt) && dt > 0.0, function, Argument("dt"),
+          "must be finite and > 0");
   Require(method == DiscretizationMethod::kSemiImplicitEuler ||
               method == DiscretizationMethod::kZeroOrderHold,
-          function, "method must be a known DiscretizationMethod");
+          function, Argument("method"), "must be a known DiscretizationMethod");
   if (method == DiscretizationMethod::kSemiImplicitEuler) {
-    Require(n % 2 == 0, function,
-            "semi-implicit Euler needs an even state size (positions then velocities)");
+    Require(n % 2 == 0, function, Argument("A"),
+            "must have an even state size for semi-implicit Euler (positions "
+            "then velocities)");
   }
 }
 
@@ -109,12 +112,14 @@ LinearModel DiscreteToContinuous(const LinearModel& discrete, double dt,
     return c;
   }
   const Eigen::EigenSolver<Eigen::MatrixXd> es(discrete.A, false);
-  Require(es.info() == Eigen::Success, kFn, "eigenvalues of A_d could not be computed");
+  Require(es.info() == Eigen::Success, kFn, Argument("A_d"),
+          "has eigenvalues that could not be computed");
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::complex<double> lambda = es.eigenvalues()(i);
-    Require(!(lambda.real() <= 0.0 && std::abs(lambda.imag()) <= 1e-12 * (1.0 + std::abs(lambda))),
-            kFn,
-            "A_d has an eigenvalue on the closed negative real axis; no real "
+    Require(!(lambda.real() <= 0.0 &&
+              std::abs(lambda.imag()) <= 1e-12 * (1.0 + std::abs(lambda))),
+            kFn, Argument("A_d"),
+            "has an eigenvalue on the closed negative real axis; no real "
             "zero-order-hold continuous model exists");
   }
   const Eigen::MatrixXd L = Augmented(discrete.A, B, 1.0).log() / dt;

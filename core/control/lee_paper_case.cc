@@ -9,7 +9,7 @@ namespace balance::control {
 
 LeePaperCase MakeLeePaperCase(int case_number, double dt) {
   Require(std::isfinite(dt) && dt > 0.0 && dt <= 1.0, "MakeLeePaperCase",
-          "dt must be in (0, 1] s");
+          Argument("dt"), "must be in (0, 1] s");
   LeePaperCase c;
   c.case_number = case_number;
   c.dt = dt;

@@ -89,40 +89,49 @@ ValidatedProblem Validate(const char* function,
                           const Eigen::Ref<const MatrixXd>& Q,
                           const Eigen::Ref<const MatrixXd>& R, bool discrete) {
   const auto n = A.rows();
-  Require(n > 0 && A.cols() == n, function, "A must be square and non-empty");
-  Require(B.rows() == n && B.cols() > 0, function,
-          "B must have as many rows as A and at least one column");
-  Require(Q.rows() == n && Q.cols() == n, function,
-          "Q must be n_x x n_x (the size of A)");
-  Require(R.rows() == B.cols() && R.cols() == B.cols(), function,
-          "R must be n_u x n_u (n_u = columns of B)");
-  Require(AllFinite(A), function, "A must be finite");
-  Require(AllFinite(B), function, "B must be finite");
-  Require(AllFinite(Q), function, "Q must be finite");
-  Require(AllFinite(R), function, "R must be finite");
+  Require(n > 0 && A.cols() == n, function, Argument("A"),
+          "must be square and non-empty");
+  Require(B.rows() == n && B.cols() > 0, function, Argument("B"),
+          "must have as many rows as A and at least one column");
+  Require(Q.rows() == n && Q.cols() == n, function, Argument("Q"),
+          "must be n_x x n_x (the size of A)");
+  Require(R.rows() == B.cols() && R.cols() == B.cols(), function, Argument("R"),
+          "must be n_u x n_u (n_u = columns of B)");
+  Require(AllFinite(A), function, Argument("A"), "must be finite");
+  Require(AllFinite(B), function, Argument("B"), "must be finite");
+  Require(AllFinite(Q), function, Argument("Q"), "must be finite");
+  Require(AllFinite(R), function, Argument("R"), "must be finite");
   ValidatedProblem p{A, B, Q, R, {}, {}};
-  Require(IsSymmetric(p.Q), function, "Q must be symmetric");
-  Require(IsSymmetric(p.R), function, "R must be symmetric");
+  Require(IsSymmetric(p.Q), function, Argument("Q"), "must be symmetric");
+  Require(IsSymmetric(p.R), function, Argument("R"), "must be symmetric");
   p.Q = 0.5 * (p.Q + p.Q.transpose());
   p.R = 0.5 * (p.R + p.R.transpose());
   // Pivoted LDL^T: Q >= 0 iff no pivot is (significantly) negative.
   const Eigen::LDLT<MatrixXd> q_ldlt(p.Q);
   Require(q_ldlt.info() == Eigen::Success &&
-              q_ldlt.vectorD().minCoeff() >= -kStructureTolerance * std::max(1.0, p.Q.norm()),
-          function, "Q must be positive semi-definite");
+              q_ldlt.vectorD().minCoeff() >=
+                  -kStructureTolerance * std::max(1.0, p.Q.norm()),
+          function, Argument("Q"), "must be positive semi-definite");
   p.r_llt.compute(p.R);
   const Eigen::VectorXd r_diag = p.r_llt.matrixLLT().diagonal();
   Require(p.r_llt.info() == Eigen::Success && r_diag.minCoeff() > 0.0 &&
-              r_diag.minCoeff() * r_diag.minCoeff() > 1e-14 * p.R.diagonal().maxCoeff(),
-          function, "R must be positive definite");
+              r_diag.minCoeff() * r_diag.minCoeff() >
+                  1e-14 * p.R.diagonal().maxCoeff(),
+          function, Argument("R"), "must be positive definite");
   const Eigen::EigenSolver<MatrixXd> a_eig(p.A, /*computeEigenvectors=*/false);
-  Require(a_eig.info() == Eigen::Success, function, "eigenvalues of A could not be computed");
+  Require(a_eig.info() == Eigen::Success, function, Argument("A"),
+          "has eigenvalues that could not be computed");
+  // The pair conditions name the second matrix: B (or Q) is what must
+  // reach (or see) the offending mode of A.
   Require(IsStabilizable(p.A, a_eig.eigenvalues(), p.B, discrete), function,
-          "(A, B) must be stabilizable (PBH rank test failed for a mode ",
-          discrete ? "outside the unit circle)" : "in the closed right half-plane)");
-  Require(HasNoUnobservableMarginalMode(p.A, a_eig.eigenvalues(), p.Q, discrete), function,
-          "(Q, A) must have no unobservable mode on the ",
-          discrete ? "unit circle" : "imaginary axis");
+          Argument("B"),
+          "must make (A, B) stabilizable (PBH rank test failed for a mode ",
+          discrete ? "outside the unit circle)"
+                   : "in the closed right half-plane)");
+  Require(
+      HasNoUnobservableMarginalMode(p.A, a_eig.eigenvalues(), p.Q, discrete),
+      function, Argument("Q"), "must leave (Q, A) no unobservable mode on the ",
+      discrete ? "unit circle" : "imaginary axis");
   p.G = p.B * p.r_llt.solve(p.B.transpose());
   p.G = 0.5 * (p.G + p.G.transpose());
   return p;
@@ -258,8 +267,7 @@ LqrSolution Finish(const char* function, MatrixXd P, MatrixXd K, double rel,
 }
 
 void CheckOptions(const char* function, const LqrOptions& options) {
-  std::string error;
-  Require(options.IsValid(&error), function, "invalid options: ", error);
+  RequireValid(options, function);
 }
 
 }  // namespace
@@ -419,7 +427,8 @@ MatrixXd ContinuousRiccatiResidual(const Eigen::Ref<const MatrixXd>& A,
                                    const Eigen::Ref<const MatrixXd>& P) {
   const ValidatedProblem p = Validate("ContinuousRiccatiResidual", A, B, Q, R, false);
   Require(P.rows() == A.rows() && P.cols() == A.rows() && AllFinite(P),
-          "ContinuousRiccatiResidual", "P must be finite and the size of A");
+          "ContinuousRiccatiResidual", Argument("P"),
+          "must be finite and the size of A");
   return CareResidual(p, P);
 }
 
@@ -430,7 +439,8 @@ MatrixXd DiscreteRiccatiResidual(const Eigen::Ref<const MatrixXd>& A,
                                  const Eigen::Ref<const MatrixXd>& P) {
   const ValidatedProblem p = Validate("DiscreteRiccatiResidual", A, B, Q, R, true);
   Require(P.rows() == A.rows() && P.cols() == A.rows() && AllFinite(P),
-          "DiscreteRiccatiResidual", "P must be finite and the size of A");
+          "DiscreteRiccatiResidual", Argument("P"),
+          "must be finite and the size of A");
   return DareResidual(p, P);
 }
 

@@ -13,14 +13,14 @@ constexpr int kKroneckerMaxStates = 6;
 
 void CheckLyapunovInputs(const char* function, const Eigen::MatrixXd& A,
                          const Eigen::MatrixXd& Q) {
-  Require(A.rows() > 0 && A.rows() == A.cols(), function,
-          "A must be square and non-empty");
-  Require(Q.rows() == A.rows() && Q.cols() == A.rows(), function,
-          "Q must have the same size as A");
-  Require(AllFinite(A), function, "A must be finite");
-  Require(AllFinite(Q), function, "Q must be finite");
+  Require(A.rows() > 0 && A.rows() == A.cols(), function, Argument("A"),
+          "must be square and non-empty");
+  Require(Q.rows() == A.rows() && Q.cols() == A.rows(), function, Argument("Q"),
+          "must have the same size as A");
+  Require(AllFinite(A), function, Argument("A"), "must be finite");
+  Require(AllFinite(Q), function, Argument("Q"), "must be finite");
   Require((Q - Q.transpose()).norm() <= 1e-10 * std::max(1.0, Q.norm()),
-          function, "Q must be symmetric");
+          function, Argument("Q"), "must be symmetric");
 }
 
 // Partial-pivoting LU exposes an exactly singular Kronecker operator as a
@@ -38,21 +38,24 @@ Eigen::MatrixXd Symmetrized(const Eigen::MatrixXd& X) {
 
 void CheckSolution(const char* function, const Eigen::MatrixXd& X) {
   if (!AllFinite(X)) {
-    throw NumericalFailure(std::string(function) +
-                           ": equation is singular (eigenvalues of A violate "
-                           "the uniqueness condition)");
+    throw NumericalFailure(function, "A",
+                           "gives a singular equation (its eigenvalues "
+                           "violate the uniqueness condition)");
   }
 }
 
 // Solves M vec(X) = -vec(Q) for the Kronecker form of a Lyapunov equation and
-// returns the symmetrized X; throws NumericalFailure(singular_message) when M
-// is numerically singular.
+// returns the symmetrized X; throws NumericalFailure(function, "A",
+// singular_rule) when M is numerically singular.
 Eigen::MatrixXd SolveVectorizedLyapunov(const Eigen::MatrixXd& M,
                                         const Eigen::MatrixXd& Q,
-                                        const char* singular_message) {
+                                        const char* function,
+                                        const char* singular_rule) {
   const Eigen::Index n = Q.rows();
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  if (IsNumericallySingular(lu)) throw NumericalFailure(singular_message);
+  if (IsNumericallySingular(lu)) {
+    throw NumericalFailure(function, "A", singular_rule);
+  }
   const Eigen::VectorXd x =
       lu.solve(-Eigen::Map<const Eigen::VectorXd>(Q.data(), n * n));
   return Symmetrized(Eigen::Map<const Eigen::MatrixXd>(x.data(), n, n));
@@ -77,9 +80,9 @@ Eigen::MatrixXd ContinuousLyapunovKronecker(const Eigen::MatrixXd& A,
     }
   }
   return SolveVectorizedLyapunov(
-      M, Q,
-      "SolveContinuousLyapunov: equation is singular (lambda_i + lambda_j "
-      "= 0 for some eigenvalues of A)");
+      M, Q, "SolveContinuousLyapunov",
+      "gives a singular equation (lambda_i + lambda_j = 0 for some of its "
+      "eigenvalues)");
 }
 
 // vec(A^T X A - X) = (A^T (x) A^T - I) vec(X).
@@ -98,9 +101,9 @@ Eigen::MatrixXd DiscreteLyapunovKronecker(const Eigen::MatrixXd& A,
   }
   M.diagonal().array() -= 1.0;
   return SolveVectorizedLyapunov(
-      M, Q,
-      "SolveDiscreteLyapunov: equation is singular (lambda_i * lambda_j = 1 "
-      "for some eigenvalues of A)");
+      M, Q, "SolveDiscreteLyapunov",
+      "gives a singular equation (lambda_i * lambda_j = 1 for some of its "
+      "eigenvalues)");
 }
 
 // Bartels-Stewart with the complex Schur form A = U T U^H: with
@@ -126,8 +129,9 @@ Eigen::MatrixXd ContinuousLyapunovBartelsStewart(const Eigen::MatrixXd& A,
     for (int i = 0; i < n; ++i) {
       if (std::abs(L(i, i)) <= 1e-14 * (1.0 + A.norm())) {
         throw NumericalFailure(
-            "SolveContinuousLyapunov: equation is singular (lambda_i + "
-            "lambda_j = 0 for some eigenvalues of A)");
+            "SolveContinuousLyapunov", "A",
+            "gives a singular equation (lambda_i + lambda_j = 0 for some of "
+            "its eigenvalues)");
       }
     }
     Y.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);
@@ -160,8 +164,9 @@ Eigen::MatrixXd DiscreteLyapunovBartelsStewart(const Eigen::MatrixXd& A,
     for (int i = 0; i < n; ++i) {
       if (std::abs(L(i, i)) <= 1e-14) {
         throw NumericalFailure(
-            "SolveDiscreteLyapunov: equation is singular (lambda_i * "
-            "lambda_j = 1 for some eigenvalues of A)");
+            "SolveDiscreteLyapunov", "A",
+            "gives a singular equation (lambda_i * lambda_j = 1 for some of "
+            "its eigenvalues)");
       }
     }
     Y.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);

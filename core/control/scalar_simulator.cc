@@ -23,7 +23,8 @@ bool ScalarSimulationOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!std::isfinite(a) || !(std::fabs(a) < 1.0)) return fail("a must satisfy |a| < 1");
-  if (!std::isfinite(g) || !std::isfinite(h)) return fail("g and h must be finite");
+  if (!std::isfinite(g)) return fail("g must be finite");
+  if (!std::isfinite(h)) return fail("h must be finite");
   if (!std::isfinite(sigma_w) || sigma_w < 0.0) return fail("sigma_w must be finite and >= 0");
   if (!std::isfinite(sigma_v) || sigma_v < 0.0) return fail("sigma_v must be finite and >= 0");
   if (num_samples < 1 || num_samples > 100'000'000) return fail("num_samples must be in [1, 1e8]");
@@ -37,8 +38,7 @@ bool ScalarSimulationOptions::IsValid(std::string* error) const {
 }
 
 std::vector<Eigen::MatrixXd> SimulateScalarSystem(const ScalarSimulationOptions& o) {
-  std::string error;
-  Require(o.IsValid(&error), "SimulateScalarSystem", "invalid options: ", error);
+  RequireValid(o, "SimulateScalarSystem");
   std::vector<Eigen::MatrixXd> trials;
   trials.reserve(o.num_trials);
   const double gw = o.g * o.sigma_w;

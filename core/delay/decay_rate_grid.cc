@@ -10,7 +10,10 @@
 namespace balance::delay {
 
 bool DecayRateGridOptions::IsValid(std::string* error) const {
-  if (!roots.IsValid(error)) return false;
+  if (!roots.IsValid(error)) {
+    if (error != nullptr) *error = "roots." + *error;
+    return false;
+  }
   if (threads < 1 || threads > 64) {
     if (error != nullptr) *error = "threads must be in [1, 64]";
     return false;
@@ -22,11 +25,12 @@ namespace {
 
 void RequireAxis(const Eigen::Ref<const Eigen::VectorXd>& v,
                  const char* function, const char* name) {
-  Require(v.size() >= 2 && v.size() <= 4000, function, name,
-          " must have 2 to 4000 values");
-  Require(AllFinite(v), function, name, " must be finite");
+  Require(v.size() >= 2 && v.size() <= 4000, function, Argument(name),
+          "must have 2 to 4000 values");
+  Require(AllFinite(v), function, Argument(name), "must be finite");
   for (Eigen::Index i = 1; i < v.size(); ++i)
-    Require(v(i) > v(i - 1), function, name, " must be strictly increasing");
+    Require(v(i) > v(i - 1), function, Argument(name),
+            "must be strictly increasing");
 }
 
 using C = std::complex<double>;
@@ -68,12 +72,14 @@ DecayRateGrid ComputeDecayRateGrid(
   RequireAxis(p_values, kFunction, "p_values");
   RequireAxis(d_values, kFunction, "d_values");
   Require(p_values.size() * d_values.size() <= 4000000, kFunction,
-          "p_values.size() * d_values.size() must be <= 4e6");
-  Require(p_values.cwiseAbs().maxCoeff() * plant.tau * plant.tau <= 1e8 &&
-              d_values.cwiseAbs().maxCoeff() * plant.tau <= 1e8,
-          kFunction, "p tau^2 and d tau must be within [-1e8, 1e8]");
-  std::string error;
-  Require(options.IsValid(&error), kFunction, "options: ", error);
+          Argument("d_values"),
+          "must satisfy p_values.size() * d_values.size() <= 4e6");
+  Require(p_values.cwiseAbs().maxCoeff() * plant.tau * plant.tau <= 1e8,
+          kFunction, Argument("p_values"),
+          "times tau^2 must be within [-1e8, 1e8]");
+  Require(d_values.cwiseAbs().maxCoeff() * plant.tau <= 1e8, kFunction,
+          Argument("d_values"), "times tau must be within [-1e8, 1e8]");
+  RequireValid(options, kFunction);
   DecayRateGrid grid;
   grid.p_values = p_values;
   grid.d_values = d_values;
@@ -120,9 +126,10 @@ std::vector<Polyline> ExtractContourLines(
   RequireAxis(p_values, kFunction, "p_values");
   RequireAxis(d_values, kFunction, "d_values");
   Require(values.rows() == d_values.size() && values.cols() == p_values.size(),
-          kFunction, "values must be d_values.size() x p_values.size()");
-  Require(AllFinite(values), kFunction, "values must be finite");
-  Require(std::isfinite(level), kFunction, "level must be finite");
+          kFunction, Argument("values"),
+          "must be d_values.size() x p_values.size()");
+  Require(AllFinite(values), kFunction, Argument("values"), "must be finite");
+  Require(std::isfinite(level), kFunction, Argument("level"), "must be finite");
   // Marching squares: each cell edge with a sign change carries one crossing;
   // a cell has 0, 2 or 4 crossings (4: saddle, split by the cell mean).
   std::vector<Segment> segments;

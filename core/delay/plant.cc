@@ -23,19 +23,18 @@ bool DelayedPdPlant::IsValid(std::string* error) const {
 namespace internal {
 
 void RequireValidPlant(const DelayedPdPlant& plant, const char* function) {
-  std::string error;
-  Require(plant.IsValid(&error), function, "plant: ", error);
+  RequireValid(plant, function, Argument("plant"));
 }
 
 void RequireStabilizablePlant(const DelayedPdPlant& plant,
                               const char* function) {
   RequireValidPlant(plant, function);
-  Require(plant.IsStabilizable(), function,
-          "plant: a * tau^2 must be < 2, otherwise no (p, d) stabilizes it");
+  Require(plant.IsStabilizable(), function, Argument("plant"),
+          "a * tau^2 must be < 2, otherwise no (p, d) stabilizes it");
 }
 
 void RequireFiniteGain(double gain, const char* function, const char* name) {
-  Require(std::isfinite(gain), function, name, " must be finite");
+  Require(std::isfinite(gain), function, Argument(name), "must be finite");
 }
 
 }  // namespace internal

@@ -158,12 +158,13 @@ RightmostRoots ComputeRightmostRoots(const DelayedPdPlant& plant, double p,
   internal::RequireValidPlant(plant, kFunction);
   internal::RequireFiniteGain(p, kFunction, "p");
   internal::RequireFiniteGain(d, kFunction, "d");
-  std::string error;
-  Require(options.IsValid(&error), kFunction, "options: ", error);
+  RequireValid(options, kFunction);
   const DimensionlessCoefficients k =
       MakeDimensionless(plant.a, plant.tau, p, d);
-  Require(std::fabs(k.p) <= 1e8 && std::fabs(k.d) <= 1e8, kFunction,
-          "p * tau^2 and d * tau must be within [-1e8, 1e8]");
+  Require(std::fabs(k.p) <= 1e8, kFunction, Argument("p"),
+          "times tau^2 must be within [-1e8, 1e8]");
+  Require(std::fabs(k.d) <= 1e8, kFunction, Argument("d"),
+          "times tau must be within [-1e8, 1e8]");
   RightmostRoots result =
       internal::RightmostRootsDimensionless(k.a, k.p, k.d, options, nullptr);
   for (auto& r : result.roots) r /= plant.tau;  // mu = lambda tau

@@ -136,7 +136,8 @@ RootCount CountRootsRightOf(const DelayedPdPlant& plant, double p, double d,
   internal::RequireFiniteGain(p, kFunction, "p");
   internal::RequireFiniteGain(d, kFunction, "d");
   internal::RequireFiniteGain(c, kFunction, "c");
-  Require(c * plant.tau > -700.0, kFunction, "c * tau must be > -700");
+  Require(c * plant.tau > -700.0, kFunction, Argument("c"),
+          "times tau must be > -700");
   const DimensionlessCoefficients k =
       MakeDimensionless(plant.a, plant.tau, p, d);
   return internal::CountRootsRightOfDimensionless(k.a, k.p, k.d, c * plant.tau,

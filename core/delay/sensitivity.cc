@@ -44,8 +44,7 @@ SensitivityResult WorstCaseDecayRate(const DelayedPdPlant& plant, double p,
   internal::RequireValidPlant(plant, kFunction);
   internal::RequireFiniteGain(p, kFunction, "p");
   internal::RequireFiniteGain(d, kFunction, "d");
-  std::string error;
-  Require(options.IsValid(&error), kFunction, "options: ", error);
+  RequireValid(options, kFunction);
   RootOptions root_options;
   root_options.num_roots = 3;
   auto gamma = [&](double ep, double ed) {
@@ -108,11 +107,13 @@ SeparationLineSensitivity WorstCaseAlongSeparationLine(
     double relative_perturbation) {
   constexpr const char* kFunction = "WorstCaseAlongSeparationLine";
   internal::RequireStabilizablePlant(plant, kFunction);
-  Require(std::isfinite(p0) && p0 > 0.0, kFunction, "p0 must be finite and > 0");
-  Require(std::isfinite(d0) && d0 > 0.0, kFunction, "d0 must be finite and > 0");
+  Require(std::isfinite(p0) && p0 > 0.0, kFunction, Argument("p0"),
+          "must be finite and > 0");
+  Require(std::isfinite(d0) && d0 > 0.0, kFunction, Argument("d0"),
+          "must be finite and > 0");
   const double r = relative_perturbation;
-  Require(r > 0.0 && r <= 0.9, kFunction,
-          "relative_perturbation must be in (0, 0.9]");
+  Require(r > 0.0 && r <= 0.9, kFunction, Argument("relative_perturbation"),
+          "must be in (0, 0.9]");
   const double gamma_star = ComputeFastestDecayPoint(plant).gamma;
   auto inside = [&](const SeparationLinePoint& q) {
     const bool in_p = std::fabs(q.p / p0 - 1.0) <= r;
@@ -152,7 +153,9 @@ SeparationLineSensitivity WorstCaseAlongSeparationLine(
     }
   }
   Require(std::isfinite(result.gamma_worst), kFunction,
-          "no separation-line point lies within the window around (p0, d0)");
+          Argument("relative_perturbation"),
+          "gives a window around (p0, d0) that holds no separation-line "
+          "point");
   return result;
 }
 

@@ -98,9 +98,9 @@ SeparationLinePoint SeparationPointAt(const DelayedPdPlant& plant,
   constexpr const char* kFunction = "SeparationPointAt";
   internal::RequireStabilizablePlant(plant, kFunction);
   const double gamma_star = ComputeFastestDecayPoint(plant).gamma;
-  Require(std::isfinite(gamma), kFunction, "gamma must be finite");
+  Require(std::isfinite(gamma), kFunction, Argument("gamma"), "must be finite");
   Require(gamma >= gamma_star * (1.0 + 1e-12) && gamma <= 0.0, kFunction,
-          "gamma must be in [gamma*, 0]");
+          Argument("gamma"), "must be in [gamma*, 0]");
   const double x = std::max(gamma * plant.tau, gamma_star * plant.tau);
   return ToPhysical(
       DimensionlessPoint(plant.a * plant.tau * plant.tau, branch, x),
@@ -124,7 +124,7 @@ SeparationLine ComputeSeparationLine(const DelayedPdPlant& plant,
   constexpr const char* kFunction = "ComputeSeparationLine";
   internal::RequireStabilizablePlant(plant, kFunction);
   Require(points_per_branch >= 2 && points_per_branch <= 100000, kFunction,
-          "points_per_branch must be in [2, 100000]");
+          Argument("points_per_branch"), "must be in [2, 100000]");
   const double a_tilde = plant.a * plant.tau * plant.tau;
   const double x_star = -2.0 + std::sqrt(2.0 + a_tilde);
   SeparationLine line;

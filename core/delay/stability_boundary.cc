@@ -25,8 +25,8 @@ StabilityBoundary ComputeStabilityBoundary(const DelayedPdPlant& plant,
                                            int points) {
   constexpr const char* kFunction = "ComputeStabilityBoundary";
   internal::RequireStabilizablePlant(plant, kFunction);
-  Require(points >= 2 && points <= 100000, kFunction,
-          "points must be in [2, 100000]");
+  Require(points >= 2 && points <= 100000, kFunction, Argument("points"),
+          "must be in [2, 100000]");
   const double tau = plant.tau, a = plant.a;
   const double a_tilde = a * tau * tau;
   double low = 0.0, high = 0.5 * M_PI;

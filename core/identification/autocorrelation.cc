@@ -8,23 +8,24 @@
 namespace balance::identification {
 
 Eigen::MatrixXd Autocorrelation::Lag(int k) const {
-  Require(k >= 0 && k <= max_lag, "Autocorrelation::Lag",
-          "lag must be in [0, max_lag]");
+  Require(k >= 0 && k <= max_lag, "Autocorrelation::Lag", Argument("lag"),
+          "must be in [0, max_lag]");
   return LagBlock(mean, k);
 }
 
 Eigen::MatrixXd Autocorrelation::MeanWithout(int left_out) const {
   const int n_t = num_trials();
-  Require(n_t >= 2, "Autocorrelation::MeanWithout",
-          "needs at least 2 trials");
+  Require(n_t >= 2, "Autocorrelation::MeanWithout", Argument("per_trial"),
+          "must hold at least 2 trials");
   Require(left_out >= 0 && left_out < n_t, "Autocorrelation::MeanWithout",
-          "left_out must index a trial");
+          Argument("left_out"), "must index a trial");
   return (n_t * mean - per_trial[left_out]) / (n_t - 1);
 }
 
 Autocorrelation ComputeAutocorrelation(const TrialSet& data, int max_lag,
                                        bool remove_mean) {
-  Require(max_lag >= 0, "ComputeAutocorrelation", "max_lag must be >= 0");
+  Require(max_lag >= 0, "ComputeAutocorrelation", Argument("max_lag"),
+          "must be >= 0");
   // N_i > max_lag so that the lag-max_lag sum has at least one term.
   ValidateTrialSet(data, "ComputeAutocorrelation", max_lag + 1);
   return internal::ComputeAutocorrelationUnchecked(data, max_lag, remove_mean);

@@ -19,19 +19,15 @@ namespace {
 constexpr double kMinReciprocalConditionOfH = 1e-12;
 
 void ThrowIfInvalid(const EstimatorOptions& options, const char* function) {
-  std::string error;
-  if (!options.IsValid(&error)) {
-    throw InvalidInput(std::string(function) + ": options." + error);
-  }
+  RequireValid(options, function);
 }
 
 void RequireHMatchesChannels(const EstimatorOptions& options, int channels,
                              const char* function) {
   if (options.H.size() == 0) return;
-  Require(options.H.rows() == channels, function, "options.H is ",
-          options.H.rows(), " x ", options.H.cols(),
-          " but the trials have ", channels,
-          " channels; H must be n_z x n_z");
+  Require(options.H.rows() == channels, function, Argument("options.H"), "is ",
+          options.H.rows(), " x ", options.H.cols(), " but the trials have ",
+          channels, " channels; H must be n_z x n_z");
 }
 
 // Columns of the stacked [R(0) .. R(L)] that eqs. (8), (9), (21) use:
@@ -118,14 +114,14 @@ bool EstimatorOptions::IsValid(std::string* error) const {
 Eigen::MatrixXd JackknifeStandardErrors(
     const std::vector<Eigen::MatrixXd>& replicates) {
   Require(replicates.size() >= 2, "JackknifeStandardErrors",
-          "needs at least 2 replicates");
+          Argument("replicates"), "must hold at least 2 replicates");
   const Eigen::Index rows = replicates[0].rows();
   const Eigen::Index cols = replicates[0].cols();
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(rows, cols);
   for (std::size_t j = 0; j < replicates.size(); ++j) {
     Require(replicates[j].rows() == rows && replicates[j].cols() == cols,
-            "JackknifeStandardErrors", "replicates[", j,
-            "] differs in size from replicates[0]");
+            "JackknifeStandardErrors", Argument("replicates", j),
+            "differs in size from replicates[0]");
     mean += replicates[j];
   }
   const double n = static_cast<double>(replicates.size());
@@ -140,33 +136,34 @@ Estimate EstimateFromAutocorrelation(const Autocorrelation& autocorrelation,
                                      const EstimatorOptions& options) {
   const char* function = "EstimateFromAutocorrelation";
   ThrowIfInvalid(options, function);
-  Require(method != EstimatorMethod::kMvar, function,
-          "method kMvar is served by EstimateMvar");
+  Require(method != EstimatorMethod::kMvar, function, Argument("method"),
+          "kMvar is served by EstimateMvar");
   if (method == EstimatorMethod::kOls) lags = 0;
   Require(lags >= (method == EstimatorMethod::kOls ? 0 : 1), function,
-          "lags must be >= 1 for CR");
+          Argument("lags"), "must be >= 1 for CR");
   Require(autocorrelation.max_lag >= lags + 1, function,
-          "autocorrelation.max_lag must be >= lags + 1");
+          Argument("autocorrelation.max_lag"), "must be >= lags + 1");
   const int n = autocorrelation.num_channels;
   Require(n > 0 && autocorrelation.num_trials() > 0, function,
-          "autocorrelation is empty");
+          Argument("autocorrelation"), "is empty");
   const Eigen::Index stacked_cols =
       static_cast<Eigen::Index>(n) * (autocorrelation.max_lag + 1);
   Require(autocorrelation.mean.rows() == n &&
               autocorrelation.mean.cols() == stacked_cols &&
               autocorrelation.trial_lengths.size() ==
                   autocorrelation.per_trial.size(),
-          function,
-          "autocorrelation is inconsistent: mean must be n_z x n_z(max_lag+1) "
-          "and trial_lengths must have one entry per trial");
+          function, Argument("autocorrelation"),
+          "is inconsistent: mean must be n_z x n_z(max_lag+1) and "
+          "trial_lengths must have one entry per trial");
   for (const auto& r : autocorrelation.per_trial) {
     Require(r.rows() == n && r.cols() == stacked_cols, function,
-            "autocorrelation.per_trial entries must be n_z x n_z(max_lag+1)");
+            Argument("autocorrelation.per_trial"),
+            "entries must be n_z x n_z(max_lag+1)");
   }
   if (!AllFinite(autocorrelation.mean)) {
     // Finite samples whose products overflow (|z| ~ 1e154 or more).
-    throw NumericalFailure(std::string(function) +
-                           ": autocorrelation overflowed; rescale the data");
+    throw NumericalFailure(function, "autocorrelation",
+                           "overflowed; rescale the data");
   }
   RequireHMatchesChannels(options, n, function);
   const double tol = options.pinv_relative_tolerance;
@@ -265,8 +262,8 @@ int ChooseNumberOfLags(const TrialSet& data, const EstimatorOptions& options,
   // Each candidate needs its lags well inside the shortest fold.
   const int largest = std::max(
       1, std::min(options.max_automatic_m, fold_length / 10 - 1));
-  Require(fold_length >= largest + 2, function, "trials are too short (",
-          shortest, " samples) to choose m");
+  Require(fold_length >= largest + 2, function, Argument("trials"),
+          "are too short (", shortest, " samples) to choose m");
   const Autocorrelation r = internal::ComputeAutocorrelationUnchecked(
       folds, largest + 1, options.remove_mean);
   std::vector<double> score(largest, 0.0);
@@ -327,7 +324,8 @@ Estimate EstimateCr(const TrialSet& data, const EstimatorOptions& options) {
 
 Estimate EstimateCrAtLag(const TrialSet& data, int k,
                          const EstimatorOptions& options) {
-  Require(k >= 1, "EstimateCrAtLag", "k must be >= 1 (k = 0 is OLS)");
+  Require(k >= 1, "EstimateCrAtLag", Argument("k"),
+          "must be >= 1 (k = 0 is OLS)");
   return EstimateWithLags(data, EstimatorMethod::kCrAtLag, k, false, options,
                           "EstimateCrAtLag");
 }

@@ -55,10 +55,7 @@ Fit FitOrder(const Autocorrelation& r, int p, double tolerance,
 }
 
 void ThrowIfInvalid(const MvarOptions& options, const char* function) {
-  std::string error;
-  if (!options.IsValid(&error)) {
-    throw InvalidInput(std::string(function) + ": options." + error);
-  }
+  RequireValid(options, function);
 }
 
 }  // namespace
@@ -105,12 +102,13 @@ MvarEstimate EstimateMvarFromAutocorrelation(const Autocorrelation& r,
   const char* function = "EstimateMvarFromAutocorrelation";
   ThrowIfInvalid(options, function);
   const int n = r.num_channels;
-  Require(n > 0 && r.num_trials() > 0, function, "autocorrelation is empty");
+  Require(n > 0 && r.num_trials() > 0, function, Argument("autocorrelation"),
+          "is empty");
   const int largest = options.order > 0 ? options.order : options.max_order;
-  Require(r.max_lag >= largest, function,
-          "autocorrelation.max_lag must be >= the largest order fitted");
+  Require(r.max_lag >= largest, function, Argument("autocorrelation.max_lag"),
+          "must be >= the largest order fitted");
   if (options.H.size() != 0) {
-    Require(options.H.rows() == n, function, "options.H is ",
+    Require(options.H.rows() == n, function, Argument("options.H"), "is ",
             options.H.rows(), " x ", options.H.cols(), " but the trials have ",
             n, " channels; H must be n_z x n_z");
   }

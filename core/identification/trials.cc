@@ -9,27 +9,28 @@ namespace balance::identification {
 void ValidateTrialSet(const TrialSet& data, const char* function,
                       int min_samples_per_trial) {
   Require(std::isfinite(data.sample_period) && data.sample_period > 0.0,
-          function, "sample_period must be finite and > 0");
-  Require(!data.trials.empty(), function,
-          "trials is empty; at least one trial is required");
+          function, Argument("sample_period"), "must be finite and > 0");
+  Require(!data.trials.empty(), function, Argument("trials"),
+          "is empty; at least one trial is required");
   const Eigen::Index channels = data.trials.front().cols();
   for (std::size_t i = 0; i < data.trials.size(); ++i) {
     const Eigen::MatrixXd& trial = data.trials[i];
-    Require(trial.rows() > 0 && trial.cols() > 0, function, "trials[", i,
-            "] is empty; every trial needs samples (rows) and channels "
-            "(columns)");
-    Require(trial.cols() == channels, function, "trials[", i, "] has ",
+    Require(
+        trial.rows() > 0 && trial.cols() > 0, function, Argument("trials", i),
+        "is empty; every trial needs samples (rows) and channels (columns)");
+    Require(trial.cols() == channels, function, Argument("trials", i), "has ",
             trial.cols(), " channels but trials[0] has ", channels,
             "; all trials must have the same channel count");
-    Require(trial.rows() >= min_samples_per_trial, function, "trials[", i,
-            "] has ", trial.rows(), " samples; at least ",
+    Require(trial.rows() >= min_samples_per_trial, function,
+            Argument("trials", i), "has ", trial.rows(), " samples; at least ",
             min_samples_per_trial, " are needed for the lags requested");
     // Fast path: an IEEE sum containing any NaN or +-Inf is NaN or +-Inf, so
     // a finite (vectorised) sum proves every sample finite. Only when the sum
     // is not finite (a bad sample, or overflow of huge values) is the exact
     // element-wise check needed.
     Require(std::isfinite(trial.sum()) || AllFinite(trial), function,
-            "trials[", i, "] contains NaN or Inf; all samples must be finite");
+            Argument("trials", i),
+            "contains NaN or Inf; all samples must be finite");
   }
 }
 

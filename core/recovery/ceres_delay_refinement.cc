@@ -116,7 +116,8 @@ bool DelayRefinementOptions::IsValid(std::string* error) const {
   }
   if (!std::isfinite(tau_min_s) || !std::isfinite(tau_max_s) ||
       tau_min_s < 0.0 || tau_max_s <= tau_min_s) {
-    return fail("tau bounds must satisfy 0 <= tau_min_s < tau_max_s");
+    return fail(
+        "tau_min_s and tau_max_s must satisfy 0 <= tau_min_s < tau_max_s");
   }
   return true;
 }
@@ -126,25 +127,25 @@ DelayRefinementSummary RefineDelayedPdFit(const PreparedRecovery& prepared,
                                           const DelayRefinementOptions& options,
                                           bool fit_offset) {
   constexpr const char* kFn = "RefineDelayedPdFit";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
-  Require(std::isfinite(a), kFn, "a must be finite");
-  Require(std::isfinite(start.p) && std::isfinite(start.d) &&
-              std::isfinite(start.tau_s),
-          kFn, "start p, d and tau_s must be finite");
+  RequireValid(options, kFn);
+  Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
+  Require(std::isfinite(start.p), kFn, Argument("start.p"), "must be finite");
+  Require(std::isfinite(start.d), kFn, Argument("start.d"), "must be finite");
+  Require(std::isfinite(start.tau_s), kFn, Argument("start.tau_s"),
+          "must be finite");
   const Eigen::Index n = prepared.theta.size();
-  Require(prepared.theta_dot.size() == n && prepared.theta_ddot.size() == n, kFn,
-          "prepared signals must have equal sizes");
+  Require(prepared.theta_dot.size() == n && prepared.theta_ddot.size() == n,
+          kFn, Argument("prepared"), "signals must have equal sizes");
   Require(prepared.fit_begin >= 0 && prepared.fit_end < n &&
               prepared.fit_end > prepared.fit_begin + 2,
-          kFn, "prepared.fit_begin/fit_end must select at least 4 samples");
+          kFn, Argument("prepared"),
+          "fit_begin/fit_end must select at least 4 samples");
   const double h = prepared.sample_period_s;
   // Leave one sample of margin so that t_k - tau_max stays inside the data.
   const double tau_upper = std::min(
       options.tau_max_s, static_cast<double>(prepared.fit_begin - 1) * h);
-  Require(tau_upper > options.tau_min_s, kFn,
-          "options.tau_max_s: the recording has too little data before t1 for "
-          "the delay bounds");
+  Require(tau_upper > options.tau_min_s, kFn, Argument("options.tau_max_s"),
+          "the recording has too little data before t1 for the delay bounds");
 
   double x[3] = {start.p, start.d,
                  std::clamp(start.tau_s, options.tau_min_s, tau_upper)};

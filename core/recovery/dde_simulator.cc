@@ -92,7 +92,7 @@ bool DdeSimulationOptions::IsValid(std::string* error) const {
     return fail("output_start_s must be finite and < duration_s");
   }
   if ((duration_s - output_start_s) * sample_rate_hz > 1e8) {
-    return fail("too many output samples (duration_s * sample_rate_hz)");
+    return fail("duration_s * sample_rate_hz gives too many output samples");
   }
   if (!std::isfinite(noise_sd_rad) || noise_sd_rad < 0.0) {
     return fail("noise_sd_rad must be finite and >= 0");
@@ -109,13 +109,17 @@ SimulatedRecovery SimulateDelayedPd(const DelayedPdParameters& prm,
                                     const InputFunction& input,
                                     const DdeSimulationOptions& options) {
   constexpr const char* kFn = "SimulateDelayedPd";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
-  Require(std::isfinite(prm.a) && std::isfinite(prm.p) && std::isfinite(prm.d),
-          kFn, "parameters a, p and d must be finite");
+  RequireValid(options, kFn);
+  Require(std::isfinite(prm.a), kFn, Argument("parameters.a"),
+          "must be finite");
+  Require(std::isfinite(prm.p), kFn, Argument("parameters.p"),
+          "must be finite");
+  Require(std::isfinite(prm.d), kFn, Argument("parameters.d"),
+          "must be finite");
   Require(std::isfinite(prm.tau) && prm.tau >= 0.0 && prm.tau <= 10.0, kFn,
-          "parameters.tau must be in [0, 10] s");
-  Require(static_cast<bool>(history), kFn, "history must be callable");
+          Argument("parameters.tau"), "must be in [0, 10] s");
+  Require(static_cast<bool>(history), kFn, Argument("history"),
+          "must be callable");
 
   const double tau = prm.tau;
   const std::size_t steps_per_delay =
@@ -136,7 +140,7 @@ SimulatedRecovery SimulateDelayedPd(const DelayedPdParameters& prm,
   Trajectory traj(h, &history);
   const HistoryValue start = history(0.0);
   Require(std::isfinite(start.theta) && std::isfinite(start.theta_dot), kFn,
-          "history(0) must be finite");
+          Argument("history"), "must be finite at t = 0");
   auto delayed_at = [&](double t, double theta, double omega) {
     // tau == 0: the "delayed" state is the current one.
     if (tau == 0.0) return HistoryValue{theta, omega};

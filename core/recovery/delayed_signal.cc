@@ -8,10 +8,10 @@ namespace balance::recovery {
 
 DelayShift ComputeDelayShift(double delay_s, double period_s) {
   constexpr const char* kFn = "ComputeDelayShift";
-  Require(std::isfinite(delay_s) && delay_s >= 0.0, kFn,
-          "delay_s must be finite and >= 0");
-  Require(std::isfinite(period_s) && period_s > 0.0, kFn,
-          "period_s must be finite and > 0");
+  Require(std::isfinite(delay_s) && delay_s >= 0.0, kFn, Argument("delay_s"),
+          "must be finite and >= 0");
+  Require(std::isfinite(period_s) && period_s > 0.0, kFn, Argument("period_s"),
+          "must be finite and > 0");
   const double samples = delay_s / period_s;
   const double whole = std::round(samples);
   DelayShift shift;
@@ -52,16 +52,16 @@ void InterpolateDelayed(const Eigen::Ref<const Eigen::VectorXd>& values,
                         double delay_s, Eigen::VectorXd* out,
                         Eigen::VectorXd* out_time_derivative) {
   constexpr const char* kFn = "InterpolateDelayed";
-  Require(out != nullptr, kFn, "out must not be null");
-  Require(slopes.size() == values.size(), kFn,
-          "slopes must have as many samples as values");
+  Require(out != nullptr, kFn, Argument("out"), "must not be null");
+  Require(slopes.size() == values.size(), kFn, Argument("slopes"),
+          "must have as many samples as values");
   Require(count >= 0 && first >= 0 && first + count <= values.size(), kFn,
-          "[first, first + count) must lie inside values");
+          Argument("count"), "must keep [first, first + count) inside values");
   const DelayShift shift = ComputeDelayShift(delay_s, period_s);
   const Eigen::Index left = first - shift.back;
-  Require(left >= 0, kFn,
-          "delay_s reaches before the first sample for index first; the "
-          "recording needs more samples before the fit window");
+  Require(left >= 0, kFn, Argument("delay_s"),
+          "reaches before the first sample for index first; the recording "
+          "needs more samples before the fit window");
   const double h = period_s;
   out->resize(count);
   if (out_time_derivative != nullptr) out_time_derivative->resize(count);
@@ -72,8 +72,8 @@ void InterpolateDelayed(const Eigen::Ref<const Eigen::VectorXd>& values,
     }
     return;
   }
-  Require(left + count < values.size(), kFn,
-          "delayed interpolation needs one sample after the window");
+  Require(left + count < values.size(), kFn, Argument("values"),
+          "needs one sample after the window for delayed interpolation");
   const HermiteBasis b = EvaluateHermiteBasis(shift.fraction);
   const auto y0 = values.segment(left, count);
   const auto y1 = values.segment(left + 1, count);

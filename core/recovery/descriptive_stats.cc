@@ -35,8 +35,8 @@ double SortedQuantile(const std::vector<double>& x, double q,
 
 std::vector<double> SortedCopy(const Eigen::Ref<const Eigen::VectorXd>& s,
                                const char* fn) {
-  Require(s.size() >= 1, fn, "samples must not be empty");
-  Require(AllFinite(s), fn, "samples must be finite (no NaN/Inf)");
+  Require(s.size() >= 1, fn, Argument("samples"), "must not be empty");
+  Require(AllFinite(s), fn, Argument("samples"), "must be finite (no NaN/Inf)");
   std::vector<double> x(s.data(), s.data() + s.size());
   std::sort(x.begin(), x.end());
   return x;
@@ -47,14 +47,16 @@ std::vector<double> SortedCopy(const Eigen::Ref<const Eigen::VectorXd>& s,
 double Quantile(const Eigen::Ref<const Eigen::VectorXd>& samples, double q,
                 QuantileMethod method) {
   constexpr const char* kFn = "Quantile";
-  Require(std::isfinite(q) && q >= 0.0 && q <= 1.0, kFn, "q must be in [0, 1]");
+  Require(std::isfinite(q) && q >= 0.0 && q <= 1.0, kFn, Argument("q"),
+          "must be in [0, 1]");
   return SortedQuantile(SortedCopy(samples, kFn), q, method);
 }
 
 DescriptiveStats Describe(const Eigen::Ref<const Eigen::VectorXd>& samples,
                           QuantileMethod method) {
   constexpr const char* kFn = "Describe";
-  Require(samples.size() >= 2, kFn, "samples must hold at least 2 values");
+  Require(samples.size() >= 2, kFn, Argument("samples"),
+          "must hold at least 2 values");
   const std::vector<double> x = SortedCopy(samples, kFn);
   DescriptiveStats s;
   s.count = static_cast<int>(x.size());

@@ -19,12 +19,14 @@ namespace {
 void CheckPrepared(const PreparedRecovery& s, const char* fn) {
   const Eigen::Index n = s.theta.size();
   Require(std::isfinite(s.sample_period_s) && s.sample_period_s > 0.0, fn,
-          "prepared.sample_period_s must be finite and > 0");
+          Argument("prepared.sample_period_s"), "must be finite and > 0");
   Require(s.theta_dot.size() == n && s.theta_ddot.size() == n, fn,
-          "prepared.theta, theta_dot and theta_ddot must have equal sizes");
+          Argument("prepared"),
+          "theta, theta_dot and theta_ddot must have equal sizes");
   Require(s.fit_begin >= 0 && s.fit_end < n && s.fit_end > s.fit_begin + 2, fn,
-          "prepared.fit_begin/fit_end must select at least 4 samples inside "
-          "the signals");
+          Argument("prepared"),
+          "fit_begin/fit_end must select at least 4 samples inside the "
+          "signals");
 }
 
 // Trapezoid weights of the integral over the window samples.
@@ -45,13 +47,15 @@ struct Regression {
 Regression BuildRegression(const PreparedRecovery& s, double a, double tau,
                            const char* fn) {
   CheckPrepared(s, fn);
-  Require(std::isfinite(tau) && tau >= 0.0, fn, "tau_s must be finite and >= 0");
-  Require(std::isfinite(a), fn, "a must be finite");
+  Require(std::isfinite(tau) && tau >= 0.0, fn, Argument("tau_s"),
+          "must be finite and >= 0");
+  Require(std::isfinite(a), fn, Argument("a"), "must be finite");
   const Eigen::Index first = s.fit_begin;
   const Eigen::Index count = s.fit_end - s.fit_begin + 1;
   Require(FirstIndexWithDelayedData(tau, s.sample_period_s) <= first, fn,
-          "tau_s reaches before the first sample: the recording needs at "
-          "least tau_s of data before t1");
+          Argument("tau_s"),
+          "reaches before the first sample: the recording needs at least tau_s "
+          "of data before t1");
   Regression r;
   r.y = s.theta_ddot.segment(first, count) - a * s.theta.segment(first, count);
   // theta(t - tau) interpolated with slope theta'; theta'(t - tau) with
@@ -84,13 +88,15 @@ PreparedRecovery PrepareRecovery(const RecoveryRecording& recording,
                                  const SavitzkyGolayOptions& differentiator) {
   constexpr const char* kFn = "PrepareRecovery";
   Require(recording.theta_rad.size() == recording.time_s.size(), kFn,
-          "recording.theta_rad must have as many samples as recording.time_s");
+          Argument("recording.theta_rad"),
+          "must have as many samples as recording.time_s");
   Require(window.fit_end_index < recording.theta_rad.size() &&
               window.fit_begin_index >= 0 &&
               window.fit_end_index > window.fit_begin_index + 2,
-          kFn, "window does not match recording (fit indices out of range)");
+          kFn, Argument("window"),
+          "does not match recording (fit indices out of range)");
   Require(std::isfinite(window.posture_offset_rad), kFn,
-          "window.posture_offset_rad must be finite");
+          Argument("window.posture_offset_rad"), "must be finite");
   const Eigen::VectorXd calibrated =
       recording.theta_rad.array() - window.posture_offset_rad;
   SmoothedDerivatives sg = SavitzkyGolayDifferentiate(
@@ -139,9 +145,12 @@ double EvaluateResidualCost(const PreparedRecovery& prepared, double a,
                             double p, double d, double tau_s,
                             double residual_constant, double held_reference_term) {
   constexpr const char* kFn = "EvaluateResidualCost";
-  Require(std::isfinite(p) && std::isfinite(d) && std::isfinite(residual_constant) &&
-              std::isfinite(held_reference_term),
-          kFn, "p, d, residual_constant and held_reference_term must be finite");
+  Require(std::isfinite(p), kFn, Argument("p"), "must be finite");
+  Require(std::isfinite(d), kFn, Argument("d"), "must be finite");
+  Require(std::isfinite(residual_constant), kFn, Argument("residual_constant"),
+          "must be finite");
+  Require(std::isfinite(held_reference_term), kFn,
+          Argument("held_reference_term"), "must be finite");
   const Regression r = BuildRegression(prepared, a, tau_s, kFn);
   Eigen::VectorXd residual =
       (r.y + p * r.delayed + d * r.delayed_rate).array() + residual_constant;

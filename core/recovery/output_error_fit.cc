@@ -224,14 +224,17 @@ class OutputErrorResidual {
 void CheckPrepared(const PreparedRecovery& s, const char* fn) {
   const Eigen::Index n = s.theta.size();
   Require(std::isfinite(s.sample_period_s) && s.sample_period_s > 0.0, fn,
-          "prepared.sample_period_s must be finite and > 0");
+          Argument("prepared.sample_period_s"), "must be finite and > 0");
   Require(s.theta_dot.size() == n && s.theta_raw.size() == n && n >= 4, fn,
-          "prepared theta, theta_dot and theta_raw must have equal sizes >= 4");
+          Argument("prepared"),
+          "theta, theta_dot and theta_raw must have equal sizes >= 4");
   Require(s.fit_begin >= 1 && s.fit_end < n && s.fit_end > s.fit_begin + 4, fn,
-          "prepared.fit_begin/fit_end must select at least 6 samples after "
-          "some history");
-  Require(AllFinite(s.theta) && AllFinite(s.theta_dot) && AllFinite(s.theta_raw),
-          fn, "prepared signals must be finite");
+          Argument("prepared"),
+          "fit_begin/fit_end must select at least 6 samples after some "
+          "history");
+  Require(
+      AllFinite(s.theta) && AllFinite(s.theta_dot) && AllFinite(s.theta_raw),
+      fn, Argument("prepared"), "signals must be finite");
 }
 
 }  // namespace
@@ -246,7 +249,8 @@ bool OutputErrorFitOptions::IsValid(std::string* error) const {
   }
   if (!std::isfinite(tau_min_s) || !std::isfinite(tau_max_s) ||
       tau_min_s < 1e-3 || tau_max_s <= tau_min_s) {
-    return fail("tau bounds must satisfy 1e-3 <= tau_min_s < tau_max_s");
+    return fail(
+        "tau_min_s and tau_max_s must satisfy 1e-3 <= tau_min_s < tau_max_s");
   }
   if (max_iterations < 1 || max_iterations > 10000) {
     return fail("max_iterations must be in [1, 10000]");
@@ -265,13 +269,14 @@ Eigen::VectorXd SimulateOutputErrorWindow(const PreparedRecovery& prepared,
                                           OutputErrorFitSummary* summary) {
   constexpr const char* kFn = "SimulateOutputErrorWindow";
   CheckPrepared(prepared, kFn);
-  Require(std::isfinite(a) && std::isfinite(p) && std::isfinite(d), kFn,
-          "a, p and d must be finite");
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
+  Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
+  Require(std::isfinite(p), kFn, Argument("p"), "must be finite");
+  Require(std::isfinite(d), kFn, Argument("d"), "must be finite");
+  RequireValid(options, kFn);
   Require(std::isfinite(tau_s) && tau_s > 0.0 &&
               tau_s <= MaxDelayWithData(prepared) - prepared.sample_period_s,
-          kFn, "tau_s must be > 0 and leave one sample of history before t1 - tau");
+          kFn, Argument("tau_s"),
+          "must be > 0 and leave one sample of history before t1 - tau");
   const Projection pr = Project(prepared, a, p, d, tau_s, options);
   if (!pr.finite) {
     throw NumericalFailure("SimulateOutputErrorWindow: simulation is not finite");
@@ -299,20 +304,20 @@ OutputErrorFitSummary FitOutputError(const PreparedRecovery& prepared, double a,
                                      double start_tau_s,
                                      const OutputErrorFitOptions& options) {
   constexpr const char* kFn = "FitOutputError";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
+  RequireValid(options, kFn);
   CheckPrepared(prepared, kFn);
-  Require(std::isfinite(a), kFn, "a must be finite");
-  Require(std::isfinite(start_p) && std::isfinite(start_d) &&
-              std::isfinite(start_tau_s),
-          kFn, "start p, d and tau_s must be finite");
+  Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
+  Require(std::isfinite(start_p), kFn, Argument("start_p"), "must be finite");
+  Require(std::isfinite(start_d), kFn, Argument("start_d"), "must be finite");
+  Require(std::isfinite(start_tau_s), kFn, Argument("start_tau_s"),
+          "must be finite");
   const double h = prepared.sample_period_s;
   // One sample of margin (and the central-difference step) before t1 - tau.
   const double tau_hi =
       std::min(options.tau_max_s, MaxDelayWithData(prepared) - 2.0 * h);
-  Require(tau_hi > options.tau_min_s, kFn,
-          "options.tau_max_s: the recording has too little history before t1 "
-          "for the delay bounds");
+  Require(
+      tau_hi > options.tau_min_s, kFn, Argument("options.tau_max_s"),
+      "the recording has too little history before t1 for the delay bounds");
 
   double x[3] = {start_p, start_d, std::clamp(start_tau_s, options.tau_min_s, tau_hi)};
   const Eigen::Index count = prepared.fit_end - prepared.fit_begin + 1;
@@ -331,8 +336,9 @@ OutputErrorFitSummary FitOutputError(const PreparedRecovery& prepared, double a,
       internal::SmallProblemSolverOptions(options.max_iterations);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
-  Require(std::isfinite(summary.initial_cost), kFn,
-          "start (p, d, tau): the simulation from the start point is not finite");
+  Require(std::isfinite(summary.initial_cost), kFn, Argument("start_p"),
+          "(with start_d, start_tau_s) gives a simulation that is not "
+          "finite");
 
   OutputErrorFitSummary out;
   SimulateOutputErrorWindow(prepared, a, x[0], x[1], x[2], options, &out);
@@ -344,7 +350,7 @@ double DelayCramerRaoSd(const PreparedRecovery& prepared, double a, double p, do
                         double tau_s, double noise_sd_rad,
                         const OutputErrorFitOptions& options) {
   Require(std::isfinite(noise_sd_rad) && noise_sd_rad > 0, "DelayCramerRaoSd",
-          "noise_sd_rad must be finite and > 0");
+          Argument("noise_sd_rad"), "must be finite and > 0");
   const double x[3] = {p, d, tau_s};
   const double step[3] = {1e-3, 1e-3, 1e-5};
   Eigen::MatrixXd jacobian;

@@ -34,19 +34,19 @@ bool PendulumModelOptions::IsValid(std::string* error) const {
 InvertedPendulumModel ComputeInvertedPendulum(
     const SubjectBody& body, const PendulumModelOptions& options) {
   constexpr const char* kFn = "ComputeInvertedPendulum";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
+  RequireValid(options, kFn);
   Require(std::isfinite(body.mass_kg) && body.mass_kg > 0.0, kFn,
-          "body.mass_kg must be finite and > 0");
+          Argument("body.mass_kg"), "must be finite and > 0");
   Require(std::isfinite(body.height_m) && body.height_m > 0.0, kFn,
-          "body.height_m must be finite and > 0");
+          Argument("body.height_m"), "must be finite and > 0");
   const double m = body.mass_kg;
   const double l = body.height_m;
   double h = (options.com_height_ratio - options.ankle_height_ratio) * l;
   if (body.com_height_m.has_value()) {
     h = *body.com_height_m;
     Require(std::isfinite(h) && h > 0.0 && h <= l, kFn,
-            "body.com_height_m must be finite, > 0 and <= body.height_m");
+            Argument("body.com_height_m"),
+            "must be finite, > 0 and <= body.height_m");
   }
   InvertedPendulumModel model;
   model.com_height_m = h;
@@ -66,11 +66,12 @@ NormalizedGains NormalizeGains(double proportional_gain,
                                double derivative_gain,
                                double inertia_about_ankle) {
   constexpr const char* kFn = "NormalizeGains";
-  Require(std::isfinite(proportional_gain), kFn,
-          "proportional_gain must be finite");
-  Require(std::isfinite(derivative_gain), kFn, "derivative_gain must be finite");
+  Require(std::isfinite(proportional_gain), kFn, Argument("proportional_gain"),
+          "must be finite");
+  Require(std::isfinite(derivative_gain), kFn, Argument("derivative_gain"),
+          "must be finite");
   Require(std::isfinite(inertia_about_ankle) && inertia_about_ankle > 0.0, kFn,
-          "inertia_about_ankle must be finite and > 0");
+          Argument("inertia_about_ankle"), "must be finite and > 0");
   // eq. (5).
   return {proportional_gain / inertia_about_ankle,
           derivative_gain / inertia_about_ankle};

@@ -115,17 +115,18 @@ bool RecoveryFitOptions::IsValid(std::string* error) const {
 
 double DecayRate(double a, double tau_s, double p, double d) {
   constexpr const char* kFn = "DecayRate";
-  Require(std::isfinite(a) && std::isfinite(p) && std::isfinite(d), kFn,
-          "a, p and d must be finite");
-  Require(std::isfinite(tau_s) && tau_s >= 0.0, kFn,
-          "tau_s must be finite and >= 0");
+  Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
+  Require(std::isfinite(p), kFn, Argument("p"), "must be finite");
+  Require(std::isfinite(d), kFn, Argument("d"), "must be finite");
+  Require(std::isfinite(tau_s) && tau_s >= 0.0, kFn, Argument("tau_s"),
+          "must be finite and >= 0");
   if (tau_s == 0.0) {
     // lambda^2 + d lambda + (p - a) = 0.
     const std::complex<double> disc(d * d - 4.0 * (p - a), 0.0);
     const std::complex<double> root = (-d + std::sqrt(disc)) / 2.0;
     return root.real();
   }
-  Require(a > 0.0, kFn, "a must be > 0 (eq. 4)");
+  Require(a > 0.0, kFn, Argument("a"), "must be > 0 (eq. 4)");
   return delay::ComputeRightmostRoots(delay::DelayedPdPlant{a, tau_s}, p, d)
       .gamma1;
 }
@@ -133,15 +134,16 @@ double DecayRate(double a, double tau_s, double p, double d) {
 RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
                                 const RecoveryFitOptions& options) {
   constexpr const char* kFn = "FitPreparedRecovery";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
-  Require(std::isfinite(a) && a > 0.0, kFn, "a must be finite and > 0 (eq. 4)");
+  RequireValid(options, kFn);
+  Require(std::isfinite(a) && a > 0.0, kFn, Argument("a"),
+          "must be finite and > 0 (eq. 4)");
   const double h = prepared.sample_period_s;
   Require(std::isfinite(h) && h > 0.0, kFn,
-          "prepared.sample_period_s must be finite and > 0");
+          Argument("prepared.sample_period_s"), "must be finite and > 0");
   Require(options.tau_max_s <= MaxDelayWithData(prepared) + 1e-9 * h, kFn,
-          "tau_max_s: the recording needs at least tau_max_s of samples before "
-          "t1 (the delayed signals theta(t - tau) of eq. 11)");
+          Argument("options.tau_max_s"),
+          "the recording needs at least tau_max_s of samples before t1 (the "
+          "delayed signals theta(t - tau) of eq. 11)");
 
   RecoveryFit fit;
   // Coarse sweep (seed 002: [0, 0.4] s, step 0.025 s).
@@ -238,9 +240,9 @@ RecoveryFit FitPreparedRecovery(const PreparedRecovery& prepared, double a,
 RecoveryFit FitRecovery(const RecoveryRecording& recording, double a,
                         const RecoveryFitOptions& options) {
   constexpr const char* kFn = "FitRecovery";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
-  Require(std::isfinite(a) && a > 0.0, kFn, "a must be finite and > 0 (eq. 4)");
+  RequireValid(options, kFn);
+  Require(std::isfinite(a) && a > 0.0, kFn, Argument("a"),
+          "must be finite and > 0 (eq. 4)");
   const RecoveryWindow window = DetectRecoveryWindow(recording, options.window);
   const PreparedRecovery prepared =
       PrepareRecovery(recording, window, options.differentiator);

@@ -74,22 +74,24 @@ double ValidateUniformRecording(const RecoveryRecording& recording,
                                 Eigen::Index min_samples, const char* function) {
   const Eigen::VectorXd& t = recording.time_s;
   Require(t.size() == recording.theta_rad.size(), function,
-          "recording.theta_rad must have as many samples as recording.time_s");
+          Argument("recording.theta_rad"),
+          "must have as many samples as recording.time_s");
   Require(t.size() >= std::max<Eigen::Index>(min_samples, 3), function,
-          "recording.time_s has too few samples; need at least ",
+          Argument("recording.time_s"), "has too few samples; need at least ",
           std::max<Eigen::Index>(min_samples, 3));
-  Require(AllFinite(t), function, "recording.time_s must be finite (no NaN/Inf)");
+  Require(AllFinite(t), function, Argument("recording.time_s"),
+          "must be finite (no NaN/Inf)");
   Require(AllFinite(recording.theta_rad), function,
-          "recording.theta_rad must be finite (no NaN/Inf)");
+          Argument("recording.theta_rad"), "must be finite (no NaN/Inf)");
   for (Eigen::Index k = 1; k < t.size(); ++k) {
-    Require(t(k) > t(k - 1), function,
-            "recording.time_s must be strictly increasing");
+    Require(t(k) > t(k - 1), function, Argument("recording.time_s"),
+            "must be strictly increasing");
   }
   const double dt = (t(t.size() - 1) - t(0)) / static_cast<double>(t.size() - 1);
   for (Eigen::Index k = 1; k < t.size(); ++k) {
     Require(std::abs((t(k) - t(k - 1)) - dt) <= uniform_time_tolerance * dt,
-            function,
-            "recording.time_s must be uniformly sampled (step deviation above "
+            function, Argument("recording.time_s"),
+            "must be uniformly sampled (step deviation above "
             "uniform_time_tolerance)");
   }
   return dt;
@@ -98,8 +100,7 @@ double ValidateUniformRecording(const RecoveryRecording& recording,
 RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
                                     const RecoveryWindowOptions& options) {
   constexpr const char* kFn = "DetectRecoveryWindow";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
+  RequireValid(options, kFn);
   const double dt = ValidateUniformRecording(
       recording, options.uniform_time_tolerance, 3, kFn);
   const Eigen::VectorXd& t = recording.time_s;
@@ -128,7 +129,8 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
   if (options.max_excursion_time_s) {
     const double t1 = *options.max_excursion_time_s;
     Require(t1 >= t_first - half && t1 <= t_last + half, kFn,
-            "options.max_excursion_time_s lies outside recording.time_s");
+            Argument("options.max_excursion_time_s"),
+            "lies outside recording.time_s");
     i1 = FirstAtOrAfter(t, t1, dt);
     // At or after the given instant (a release trigger between samples must
     // not put a pre-release sample into the window), up to 1e-3 of a sample
@@ -145,19 +147,21 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
 
   // Fit window [t1, t1 + t_p] must lie inside the recording.
   window.fit_end_s = window.t1_s + options.fit_duration_s;
-  Require(window.fit_end_s <= t_last + half, kFn,
-          "options.fit_duration_s: the fit window [t1, t1 + t_p] extends "
-          "beyond the last sample of recording.time_s");
+  Require(window.fit_end_s <= t_last + half, kFn, Argument("recording.time_s"),
+          "ends before the fit window [t1, t1 + t_p] does "
+          "(options.fit_duration_s)");
   window.fit_end_index = LastAtOrBefore(t, window.fit_end_s, dt);
   Require(window.fit_end_index > window.fit_begin_index + 2, kFn,
-          "options.fit_duration_s: the fit window holds fewer than 4 samples");
+          Argument("options.fit_duration_s"),
+          "the fit window holds fewer than 4 samples");
 
   // t3: end of the calibration window.
   Eigen::Index i3 = n - 1;
   if (options.calibration_end_s) {
     const double t3 = *options.calibration_end_s;
     Require(t3 >= t_first - half && t3 <= t_last + half, kFn,
-            "options.calibration_end_s lies outside recording.time_s");
+            Argument("options.calibration_end_s"),
+            "lies outside recording.time_s");
     i3 = LastAtOrBefore(t, t3, dt);
   }
   window.t3_s = t(i3);
@@ -167,7 +171,8 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
   if (options.calibration_start_s) {
     const double t2 = *options.calibration_start_s;
     Require(t2 >= t_first - half && t2 <= t_last + half, kFn,
-            "options.calibration_start_s lies outside recording.time_s");
+            Argument("options.calibration_start_s"),
+            "lies outside recording.time_s");
     i2 = FirstAtOrAfter(t, t2, dt);
   } else {
     const double excursion = std::abs(theta(i1) - tail_mean);
@@ -178,15 +183,16 @@ RecoveryWindow DetectRecoveryWindow(const RecoveryRecording& recording,
     while (i2 > i1 && std::abs(theta(i2 - 1) - tail_mean) <= band) --i2;
     window.t2_detected = true;
   }
-  Require(i2 < i3, kFn,
-          "calibration window [t2, t3] is empty; check "
+  Require(i2 < i3, kFn, Argument("options.calibration_start_s"),
+          "gives an empty calibration window [t2, t3]; check "
           "options.calibration_start_s and options.calibration_end_s");
   window.t2_s = t(i2);
-  Require(window.t3_s - window.t2_s >= options.min_calibration_duration_s - half,
-          kFn,
-          "recording.theta_rad: the calibration window [t2, t3] is shorter "
-          "than options.min_calibration_duration_s (the recording does not "
-          "settle; give options.calibration_start_s or record longer)");
+  Require(
+      window.t3_s - window.t2_s >= options.min_calibration_duration_s - half,
+      kFn, Argument("recording.theta_rad"),
+      "the calibration window [t2, t3] is shorter than "
+      "options.min_calibration_duration_s (the recording does not settle; give "
+      "options.calibration_start_s or record longer)");
 
   if (options.calibrate) {
     window.posture_offset_rad = theta.segment(i2, i3 - i2 + 1).mean();

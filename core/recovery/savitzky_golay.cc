@@ -23,12 +23,12 @@ bool SavitzkyGolayOptions::IsValid(std::string* error) const {
 int SavitzkyGolayWindowSamples(const SavitzkyGolayOptions& options,
                                double sample_period_s) {
   constexpr const char* kFn = "SavitzkyGolayWindowSamples";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
+  RequireValid(options, kFn);
   Require(std::isfinite(sample_period_s) && sample_period_s > 0.0, kFn,
-          "sample_period_s must be finite and > 0");
+          Argument("sample_period_s"), "must be finite and > 0");
   const double half = std::round(0.5 * (options.window_s / sample_period_s - 1.0));
-  Require(half < 1e6, kFn, "options.window_s is too long for sample_period_s");
+  Require(half < 1e6, kFn, Argument("options.window_s"),
+          "is too long for sample_period_s");
   int m = static_cast<int>(std::max(half, 1.0));
   // A least-squares (not interpolating) fit needs W >= order + 2.
   while (2 * m + 1 < options.polynomial_order + 2) ++m;
@@ -93,9 +93,11 @@ SmoothedDerivatives SavitzkyGolayDifferentiate(
   constexpr const char* kFn = "SavitzkyGolayDifferentiate";
   const int w = SavitzkyGolayWindowSamples(options, sample_period_s);
   const Eigen::Index n = samples.size();
-  Require(n >= w, kFn, "samples has fewer samples than the smoothing window (",
-          w, "); shorten options.window_s or supply a longer recording");
-  Require(AllFinite(samples), kFn, "samples must be finite (no NaN/Inf)");
+  Require(n >= w, kFn, Argument("samples"),
+          "has fewer samples than the smoothing window (", w,
+          "); shorten options.window_s or supply a longer recording");
+  Require(AllFinite(samples), kFn, Argument("samples"),
+          "must be finite (no NaN/Inf)");
   const int m = (w - 1) / 2;
   Eigen::MatrixXd weights[3];
   BuildWeights(w, options.polynomial_order, sample_period_s, weights);

@@ -70,16 +70,19 @@ bool SubjectSummaryOptions::IsValid(std::string* error) const {
 SubjectSummary SummarizeSubject(double a, const std::vector<TrialEstimate>& trials,
                                 const SubjectSummaryOptions& options) {
   constexpr const char* kFn = "SummarizeSubject";
-  std::string error;
-  Require(options.IsValid(&error), kFn, "options: ", error);
-  Require(std::isfinite(a) && a > 0.0, kFn, "a must be finite and > 0 (eq. 4)");
-  Require(trials.size() >= 2, kFn, "trials must hold at least 2 fitted trials");
+  RequireValid(options, kFn);
+  Require(std::isfinite(a) && a > 0.0, kFn, Argument("a"),
+          "must be finite and > 0 (eq. 4)");
+  Require(trials.size() >= 2, kFn, Argument("trials"),
+          "must hold at least 2 fitted trials");
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const TrialEstimate& t = trials[i];
-    Require(std::isfinite(t.tau_s) && t.tau_s >= 0.0, kFn, "trials[", i,
-            "].tau_s must be finite and >= 0");
-    Require(std::isfinite(t.p) && std::isfinite(t.d), kFn, "trials[", i,
-            "].p and .d must be finite");
+    Require(std::isfinite(t.tau_s) && t.tau_s >= 0.0, kFn,
+            Argument("trials", i).Member("tau_s"), "must be finite and >= 0");
+    Require(std::isfinite(t.p), kFn, Argument("trials", i).Member("p"),
+            "must be finite");
+    Require(std::isfinite(t.d), kFn, Argument("trials", i).Member("d"),
+            "must be finite");
   }
   const double alpha = options.significance_level;
   SubjectSummary s;
@@ -91,11 +94,11 @@ SubjectSummary SummarizeSubject(double a, const std::vector<TrialEstimate>& tria
 
   // Chart landmarks at the mean delay of all trials (seed 002, Fig. 3).
   s.plant_at_mean_delay = delay::DelayedPdPlant{a, s.tau_s.both.mean};
-  Require(s.plant_at_mean_delay.IsValid(&error), kFn,
-          "plant at the mean delay: ", error);
-  Require(s.plant_at_mean_delay.IsStabilizable(), kFn,
-          "trials: the mean delay gives a tau^2 >= 2; no (p, d) stabilizes "
-          "the plant");
+  std::string error;
+  Require(s.plant_at_mean_delay.IsValid(&error), kFn, Argument("trials"),
+          "give an invalid plant at the mean delay: ", error);
+  Require(s.plant_at_mean_delay.IsStabilizable(), kFn, Argument("trials"),
+          "the mean delay gives a tau^2 >= 2; no (p, d) stabilizes the plant");
   s.gamma1_at_mean =
       delay::ComputeRightmostRoots(s.plant_at_mean_delay, s.mean_p, s.mean_d).gamma1;
   s.mean_stable = s.gamma1_at_mean < 0.0;

@@ -12,8 +12,8 @@ namespace {
 
 void CheckSample(const Eigen::Ref<const Eigen::VectorXd>& x, const char* fn,
                  const char* name) {
-  Require(x.size() >= 2, fn, name, " must hold at least 2 samples");
-  Require(AllFinite(x), fn, name, " must be finite (no NaN/Inf)");
+  Require(x.size() >= 2, fn, Argument(name), "must hold at least 2 samples");
+  Require(AllFinite(x), fn, Argument(name), "must be finite (no NaN/Inf)");
 }
 
 double SampleVariance(const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -23,16 +23,16 @@ double SampleVariance(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 void CheckAlpha(double alpha, const char* fn) {
   Require(std::isfinite(alpha) && alpha > 0.0 && alpha < 1.0, fn,
-          "alpha must be in (0, 1)");
+          Argument("alpha"), "must be in (0, 1)");
 }
 
 }  // namespace
 
 double StudentTTwoSidedPValue(double t, double degrees_of_freedom) {
   constexpr const char* kFn = "StudentTTwoSidedPValue";
-  Require(!std::isnan(t), kFn, "t must not be NaN");
+  Require(!std::isnan(t), kFn, Argument("t"), "must not be NaN");
   Require(std::isfinite(degrees_of_freedom) && degrees_of_freedom > 0.0, kFn,
-          "degrees_of_freedom must be finite and > 0");
+          Argument("degrees_of_freedom"), "must be finite and > 0");
   if (std::isinf(t)) return 0.0;
   const boost::math::students_t dist(degrees_of_freedom);
   // Upper tail via complement: accurate for small p (no 1 - F cancellation).
@@ -44,12 +44,12 @@ TTestResult OneSampleTTest(const Eigen::Ref<const Eigen::VectorXd>& x,
   constexpr const char* kFn = "OneSampleTTest";
   CheckSample(x, kFn, "x");
   CheckAlpha(alpha, kFn);
-  Require(std::isfinite(hypothesized_mean), kFn,
-          "hypothesized_mean must be finite");
+  Require(std::isfinite(hypothesized_mean), kFn, Argument("hypothesized_mean"),
+          "must be finite");
   const double n = static_cast<double>(x.size());
   const double variance = SampleVariance(x);
-  Require(variance > 0.0, kFn,
-          "x has zero variance; the t statistic is undefined");
+  Require(variance > 0.0, kFn, Argument("x"),
+          "has zero variance; the t statistic is undefined");
   TTestResult r;
   r.mean_difference = x.mean() - hypothesized_mean;
   r.statistic = r.mean_difference / std::sqrt(variance / n);
@@ -70,8 +70,8 @@ TTestResult WelchTTest(const Eigen::Ref<const Eigen::VectorXd>& x,
   const double ny = static_cast<double>(y.size());
   const double sx = SampleVariance(x) / nx;
   const double sy = SampleVariance(y) / ny;
-  Require(sx + sy > 0.0, kFn,
-          "x and y both have zero variance; the t statistic is undefined");
+  Require(sx + sy > 0.0, kFn, Argument("y"),
+          "has zero variance, as has x; the t statistic is undefined");
   TTestResult r;
   r.mean_difference = x.mean() - y.mean();
   r.statistic = r.mean_difference / std::sqrt(sx + sy);

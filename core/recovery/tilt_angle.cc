@@ -10,14 +10,16 @@ namespace {
 
 void CheckMarkers(const char* fn, const Eigen::Ref<const Eigen::MatrixXd>& x,
                   const Eigen::Ref<const Eigen::MatrixXd>& z) {
-  Require(x.cols() == kMarkerCount, fn,
-          "x must have 5 columns (ankle, knee, hip, shoulder, head)");
-  Require(z.cols() == kMarkerCount, fn,
-          "z must have 5 columns (ankle, knee, hip, shoulder, head)");
-  Require(x.rows() >= 1, fn, "x must have at least one sample row");
-  Require(z.rows() == x.rows(), fn, "z must have as many rows as x");
-  Require(AllFinite(x), fn, "x must be finite (no NaN/Inf)");
-  Require(AllFinite(z), fn, "z must be finite (no NaN/Inf)");
+  Require(x.cols() == kMarkerCount, fn, Argument("x"),
+          "must have 5 columns (ankle, knee, hip, shoulder, head)");
+  Require(z.cols() == kMarkerCount, fn, Argument("z"),
+          "must have 5 columns (ankle, knee, hip, shoulder, head)");
+  Require(x.rows() >= 1, fn, Argument("x"),
+          "must have at least one sample row");
+  Require(z.rows() == x.rows(), fn, Argument("z"),
+          "must have as many rows as x");
+  Require(AllFinite(x), fn, Argument("x"), "must be finite (no NaN/Inf)");
+  Require(AllFinite(z), fn, Argument("z"), "must be finite (no NaN/Inf)");
 }
 
 }  // namespace
@@ -31,8 +33,8 @@ Eigen::MatrixXd ComputeSegmentTiltAngles(
   for (Eigen::Index k = 0; k < x.rows(); ++k) {
     for (int i = 1; i < kMarkerCount; ++i) {
       const double dz = z(k, i) - z(k, kAnkle);
-      Require(dz > 0.0, kFn,
-              "z: every marker must be above the ankle marker (z_i > z_0)");
+      Require(dz > 0.0, kFn, Argument("z"),
+              "every marker must be above the ankle marker (z_i > z_0)");
       // eq. (9); dz > 0 so atan of the ratio is the signed tilt from vertical.
       angles(k, i - 1) = std::atan((x(k, i) - x(k, kAnkle)) / dz);
     }

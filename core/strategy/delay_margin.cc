@@ -38,13 +38,16 @@ void CheckLoop(const Eigen::Ref<const Eigen::MatrixXd>& A,
                const Eigen::Ref<const Eigen::MatrixXd>& B,
                const Eigen::Ref<const Eigen::MatrixXd>& K,
                const DelayMarginOptions& options, const char* fn) {
-  std::string error;
-  Require(options.IsValid(&error), fn, "options.", error);
-  Require(A.rows() > 0 && A.rows() == A.cols(), fn, "A must be square and non-empty");
-  Require(B.rows() == A.rows() && B.cols() > 0, fn, "B must have the rows of A and >= 1 column");
-  Require(K.rows() == B.cols() && K.cols() == A.rows(), fn,
-          "K must be (columns of B) x (rows of A)");
-  Require(AllFinite(A) && AllFinite(B) && AllFinite(K), fn, "A, B and K must be finite");
+  RequireValid(options, fn);
+  Require(A.rows() > 0 && A.rows() == A.cols(), fn, Argument("A"),
+          "must be square and non-empty");
+  Require(B.rows() == A.rows() && B.cols() > 0, fn, Argument("B"),
+          "must have the rows of A and >= 1 column");
+  Require(K.rows() == B.cols() && K.cols() == A.rows(), fn, Argument("K"),
+          "must be (columns of B) x (rows of A)");
+  Require(AllFinite(A), fn, Argument("A"), "must be finite");
+  Require(AllFinite(B), fn, Argument("B"), "must be finite");
+  Require(AllFinite(K), fn, Argument("K"), "must be finite");
 }
 
 bool IsHurwitz(const Eigen::MatrixXd& M) {
@@ -198,7 +201,8 @@ PhaseMarginEstimate EstimateDelayFromPhaseMargin(
   const char* fn = "EstimateDelayFromPhaseMargin";
   CheckLoop(A, B, K, options, fn);
   if (!IsHurwitz(A - B * K)) {
-    throw NumericalFailure(std::string(fn) + ": A - B K is not Hurwitz; no phase margin");
+    throw NumericalFailure(fn, "K",
+                           "does not make A - B K Hurwitz; no phase margin");
   }
   const Eigen::MatrixXcd Ac = A.cast<Complex>();
   const Eigen::MatrixXcd Bc = B.cast<Complex>();

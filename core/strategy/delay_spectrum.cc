@@ -37,12 +37,16 @@ Eigen::VectorXcd DelayedCharacteristicRoots(const Eigen::Ref<const Eigen::Matrix
                                             const Eigen::Ref<const Eigen::MatrixXd>& A1,
                                             double tau, int nodes) {
   const char* fn = "DelayedCharacteristicRoots";
-  Require(A0.rows() > 0 && A0.rows() == A0.cols(), fn, "A0 must be square and non-empty");
-  Require(A1.rows() == A0.rows() && A1.cols() == A0.cols(), fn,
-          "A1 must have the size of A0");
-  Require(AllFinite(A0) && AllFinite(A1), fn, "A0 and A1 must be finite");
-  Require(std::isfinite(tau) && tau >= 0.0, fn, "tau must be finite and >= 0");
-  Require(nodes >= 4 && nodes <= 200, fn, "nodes must be in [4, 200]");
+  Require(A0.rows() > 0 && A0.rows() == A0.cols(), fn, Argument("A0"),
+          "must be square and non-empty");
+  Require(A1.rows() == A0.rows() && A1.cols() == A0.cols(), fn, Argument("A1"),
+          "must have the size of A0");
+  Require(AllFinite(A0), fn, Argument("A0"), "must be finite");
+  Require(AllFinite(A1), fn, Argument("A1"), "must be finite");
+  Require(std::isfinite(tau) && tau >= 0.0, fn, Argument("tau"),
+          "must be finite and >= 0");
+  Require(nodes >= 4 && nodes <= 200, fn, Argument("nodes"),
+          "must be in [4, 200]");
   const Eigen::Index n = A0.rows();
   Eigen::VectorXcd roots;
   if (tau == 0.0) {

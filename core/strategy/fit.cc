@@ -35,7 +35,11 @@ bool FitOptions::IsValid(std::string* error) const {
       return fail("function/parameter/gradient tolerances must be in (0, 1)");
     }
   }
-  return gains.IsValid(error);
+  if (!gains.IsValid(error)) {
+    if (error != nullptr) *error = "gains." + *error;
+    return false;
+  }
+  return true;
 }
 
 std::string FitSummary::BriefReport() const {
@@ -112,16 +116,22 @@ class RecoveryResidual {
 void CheckSeries(const Eigen::Ref<const Eigen::VectorXd>& time,
                  const Eigen::Ref<const Eigen::MatrixXd>& angles,
                  const Eigen::Vector2d& theta0, const char* fn) {
-  Require(time.size() >= 3, fn, "time must have at least 3 samples");
-  Require(angles.rows() == time.size(), fn, "angles must have one row per time sample");
-  Require(angles.cols() == 2, fn, "angles must have 2 columns (ankle, hip)");
-  Require(AllFinite(time), fn, "time must be finite");
-  Require(AllFinite(angles), fn, "angles must be finite");
-  Require(AllFinite(theta0), fn, "theta0 must be finite");
-  Require(theta0.norm() > 0.0, fn, "theta0 must not be zero (no recovery to fit)");
-  Require(time(0) >= 0.0, fn, "time must start at or after release (>= 0)");
+  Require(time.size() >= 3, fn, Argument("time"),
+          "must have at least 3 samples");
+  Require(angles.rows() == time.size(), fn, Argument("angles"),
+          "must have one row per time sample");
+  Require(angles.cols() == 2, fn, Argument("angles"),
+          "must have 2 columns (ankle, hip)");
+  Require(AllFinite(time), fn, Argument("time"), "must be finite");
+  Require(AllFinite(angles), fn, Argument("angles"), "must be finite");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
+  Require(theta0.norm() > 0.0, fn, Argument("theta0"),
+          "must not be zero (no recovery to fit)");
+  Require(time(0) >= 0.0, fn, Argument("time"),
+          "must start at or after release (>= 0)");
   for (Eigen::Index k = 1; k < time.size(); ++k) {
-    Require(time(k) > time(k - 1), fn, "time must be strictly increasing");
+    Require(time(k) > time(k - 1), fn, Argument("time"),
+            "must be strictly increasing");
   }
 }
 
@@ -132,16 +142,20 @@ Eigen::MatrixXd SimulateAngles(const StrategySpace& space, double mu, double sig
                                const Eigen::Vector2d& theta0,
                                const GainOptions& options) {
   const char* fn = "SimulateAngles";
-  std::string error;
-  Require(options.IsValid(&error), fn, "options.", error);
-  Require(time.size() >= 1 && AllFinite(time), fn, "time must be non-empty and finite");
-  Require(time(0) >= 0.0, fn, "time must start at or after release (>= 0)");
+  RequireValid(options, fn);
+  Require(time.size() >= 1 && AllFinite(time), fn, Argument("time"),
+          "must be non-empty and finite");
+  Require(time(0) >= 0.0, fn, Argument("time"),
+          "must start at or after release (>= 0)");
   for (Eigen::Index k = 1; k < time.size(); ++k) {
-    Require(time(k) > time(k - 1), fn, "time must be strictly increasing");
+    Require(time(k) > time(k - 1), fn, Argument("time"),
+            "must be strictly increasing");
   }
-  Require(AllFinite(theta0), fn, "theta0 must be finite");
-  Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, fn, "mu must satisfy 0 <= mu < 1");
-  Require(std::isfinite(sigma) && sigma > 0.0, fn, "sigma must be finite and > 0");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
+  Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, fn, Argument("mu"),
+          "must satisfy 0 <= mu < 1");
+  Require(std::isfinite(sigma) && sigma > 0.0, fn, Argument("sigma"),
+          "must be finite and > 0");
   Eigen::Matrix<double, 2, Eigen::Dynamic> out(2, time.size());
   PropagateAngles(ClosedLoop(space, mu, sigma, options), time, theta0, out.data());
   return out.transpose();
@@ -153,8 +167,7 @@ FitSummary FitObjectiveParameters(const StrategySpace& space,
                                   const Eigen::Vector2d& theta0,
                                   const FitOptions& options) {
   const char* fn = "FitObjectiveParameters";
-  std::string error;
-  Require(options.IsValid(&error), fn, "options.", error);
+  RequireValid(options, fn);
   CheckSeries(time, angles, theta0, fn);
   const Eigen::VectorXd t = time;
   const Eigen::MatrixXd y = angles;

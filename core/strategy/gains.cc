@@ -23,13 +23,17 @@ bool GainOptions::IsValid(std::string* error) const {
   if (llt.info() != Eigen::Success || R.determinant() <= 0.0) {
     return fail("R must be positive definite");
   }
-  return objective.IsValid(error);
+  if (!objective.IsValid(error)) {
+    if (error != nullptr) *error = "objective." + *error;
+    return false;
+  }
+  return true;
 }
 
 Matrix24 ComposeGains(const Eigen::Matrix2d& K1, const Eigen::Matrix2d& K2,
                       double sigma) {
   Require(std::isfinite(sigma) && sigma > 0.0, "ComposeGains",
-          "sigma must be finite and > 0");
+          Argument("sigma"), "must be finite and > 0");
   Matrix24 k;
   k << sigma * K1, std::sqrt(sigma) * K2;  // eq. (17)
   return k;
@@ -61,14 +65,15 @@ CareGains SolveCare(const StrategySpace& space, double mu, double sigma,
 
 StrategyGains ComputeStrategyGains(const StrategySpace& space, double mu,
                                    double sigma, const GainOptions& options) {
-  std::string error;
-  Require(options.IsValid(&error), "ComputeStrategyGains", "options.", error);
+  RequireValid(options, "ComputeStrategyGains");
   Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, "ComputeStrategyGains",
-          "mu must satisfy 0 <= mu < 1 (eq. 16)");
+          Argument("mu"), "must satisfy 0 <= mu < 1 (eq. 16)");
   Require(std::isfinite(sigma) && sigma > 0.0, "ComputeStrategyGains",
-          "sigma must be finite and > 0 (eq. 16)");
-  Require(AllFinite(space.A_r) && AllFinite(space.B_r), "ComputeStrategyGains",
-          "space.A_r and space.B_r must be finite");
+          Argument("sigma"), "must be finite and > 0 (eq. 16)");
+  Require(AllFinite(space.A_r), "ComputeStrategyGains", Argument("space.A_r"),
+          "must be finite");
+  Require(AllFinite(space.B_r), "ComputeStrategyGains", Argument("space.B_r"),
+          "must be finite");
 
   const CareGains at_sigma = SolveCare(space, mu, sigma, options);
   const CareGains nominal =
@@ -104,12 +109,14 @@ Eigen::Matrix4d AppendixBRiccatiSolution(const Eigen::Matrix2d& B_r2,
                                          const Eigen::Matrix2d& Q11,
                                          const Eigen::Matrix2d& R) {
   const char* fn = "AppendixBRiccatiSolution";
-  Require(AllFinite(B_r2) && AllFinite(Q11) && AllFinite(R), fn,
-          "B_r2, Q11 and R must be finite");
+  Require(AllFinite(B_r2), fn, Argument("B_r2"), "must be finite");
+  Require(AllFinite(Q11), fn, Argument("Q11"), "must be finite");
+  Require(AllFinite(R), fn, Argument("R"), "must be finite");
   Require(std::abs(B_r2.determinant()) > 1e-12 * B_r2.squaredNorm(), fn,
-          "B_r2 must be invertible");
+          Argument("B_r2"), "must be invertible");
   Eigen::LLT<Eigen::Matrix2d> r_llt(R);
-  Require(r_llt.info() == Eigen::Success, fn, "R must be positive definite");
+  Require(r_llt.info() == Eigen::Success, fn, Argument("R"),
+          "must be positive definite");
   const Eigen::Matrix2d Z = B_r2 * r_llt.solve(B_r2.transpose());  // App. B
   const Eigen::Matrix2d W = SymmetricSqrt(0.5 * (Z + Z.transpose()));
   const Eigen::Matrix2d W_inv = W.inverse();

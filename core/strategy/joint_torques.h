@@ -29,7 +29,8 @@ Matrix26 ExpandGainsWithKnee(const Matrix24& K_r);
 /// Full-state torque feedback u_m = -G x_m combining eqs. (9), (12), (13):
 /// \f$ u_m = B_{m2}^{-1}(-b K_r^{(3)} x_m - A_{m2} x_m) \f$, so
 /// \f$ G = B_{m2}^{-1}(b K_r^{(3)} + A_{m2}) \f$. Throws InvalidInput when
-/// the model is not finite or B_m2 is singular.
+/// the model is not finite, not of the form of eq. (11) (upper halves [0 I]
+/// and 0) or B_m2 is singular.
 Matrix36 JointTorqueFeedback(const ThreeLinkModel& model,
                              const StrategySpace& space, const Matrix24& K_r);
 

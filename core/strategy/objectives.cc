@@ -38,13 +38,12 @@ bool ObjectiveOptions::IsValid(std::string* error) const {
 namespace {
 
 void CheckOptions(const ObjectiveOptions& options, const char* function) {
-  std::string error;
-  Require(options.IsValid(&error), function, "options.", error);
+  RequireValid(options, function);
 }
 
 void CheckMu(double mu, const char* function) {
-  Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, function,
-          "mu must satisfy 0 <= mu < 1 (eq. 16)");
+  Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, function, Argument("mu"),
+          "must satisfy 0 <= mu < 1 (eq. 16)");
 }
 
 }  // namespace
@@ -60,7 +59,8 @@ Eigen::Matrix2d ObjectiveAngleWeight(Objective objective,
     case Objective::kHead:
       return options.c_hd * options.c_hd.transpose();  // Table I, [hd]
   }
-  Require(false, "ObjectiveAngleWeight", "objective is not a known Objective");
+  Require(false, "ObjectiveAngleWeight", Argument("objective"),
+          "is not a known Objective");
   return {};
 }
 
@@ -76,8 +76,8 @@ Eigen::Matrix2d NormalizedAngleWeight(double mu,
   const double sigma_max =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(mix, Eigen::EigenvaluesOnly)
           .eigenvalues()(1);
-  Require(sigma_max > 0.0, "NormalizedAngleWeight",
-          "mu and c_cm give a zero angle weight");
+  Require(sigma_max > 0.0, "NormalizedAngleWeight", Argument("mu"),
+          "gives, with options.c_cm, a zero angle weight");
   const double c = std::cos(options.phi);
   const double s = std::sin(options.phi);
   Eigen::Matrix2d rotation;
@@ -87,8 +87,8 @@ Eigen::Matrix2d NormalizedAngleWeight(double mu,
 
 Eigen::Matrix4d StateWeight(double mu, double sigma,
                             const ObjectiveOptions& options) {
-  Require(std::isfinite(sigma) && sigma > 0.0, "StateWeight",
-          "sigma must be finite and > 0 (eq. 16)");
+  Require(std::isfinite(sigma) && sigma > 0.0, "StateWeight", Argument("sigma"),
+          "must be finite and > 0 (eq. 16)");
   Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
   q.topLeftCorner<2, 2>() = sigma * sigma * NormalizedAngleWeight(mu, options);
   return q;  // eq. (15): velocities unweighted

@@ -51,8 +51,7 @@ bool ResponseOptions::IsValid(std::string* error) const {
 namespace {
 
 void CheckOptions(const ResponseOptions& options, const char* fn) {
-  std::string error;
-  Require(options.IsValid(&error), fn, "options.", error);
+  RequireValid(options, fn);
 }
 
 // Slowest decay rate min |Re lambda|; throws if the loop is not stable.
@@ -71,7 +70,8 @@ double Duration(const Eigen::Matrix4d& A_cl, const ResponseOptions& options,
   const double rate = SlowestDecayRate(A_cl, fn);
   const double duration = options.duration > 0.0 ? options.duration : 12.0 / rate;
   Require(duration / options.time_step <= 1e7, fn,
-          "options.time_step too small for the automatic duration (> 1e7 samples)");
+          Argument("options.time_step"),
+          "too small for the automatic duration (> 1e7 samples)");
   return duration;
 }
 
@@ -81,15 +81,17 @@ double SettlingTime(const Eigen::Matrix4d& A_cl, const Eigen::Vector4d& x0,
                     const Eigen::Vector2d& c_cm, const ResponseOptions& options) {
   const char* fn = "SettlingTime";
   CheckOptions(options, fn);
-  Require(AllFinite(A_cl) && AllFinite(x0), fn, "A_cl and x0 must be finite");
-  Require(AllFinite(c_cm), fn, "c_cm must be finite");
+  Require(AllFinite(A_cl), fn, Argument("A_cl"), "must be finite");
+  Require(AllFinite(x0), fn, Argument("x0"), "must be finite");
+  Require(AllFinite(c_cm), fn, Argument("c_cm"), "must be finite");
   const bool com = options.settling_signal == SettlingSignal::kCenterOfMass;
   auto signal = [&](const Eigen::Vector4d& x) {
     return com ? std::abs(c_cm.dot(x.head<2>())) : x.head<2>().norm();
   };
   const double theta0_norm = signal(x0);
-  Require(theta0_norm > 0.0, fn,
-          "x0 must give a non-zero settling signal (theta0, or c_cm' theta0 for the COM)");
+  Require(theta0_norm > 0.0, fn, Argument("x0"),
+          "must give a non-zero settling signal (theta0, or c_cm' theta0 for "
+          "the COM)");
   const double duration = Duration(A_cl, options, fn);
   const double threshold = options.settling_fraction * theta0_norm;
   const double dt = options.time_step;
@@ -122,9 +124,9 @@ Response SimulateResponse(const StrategySpace& space, const Matrix24& K_r,
                           const ResponseOptions& options) {
   const char* fn = "SimulateResponse";
   CheckOptions(options, fn);
-  Require(AllFinite(K_r), fn, "K_r must be finite");
-  Require(AllFinite(theta0), fn, "theta0 must be finite");
-  Require(AllFinite(c_cm), fn, "c_cm must be finite");
+  Require(AllFinite(K_r), fn, Argument("K_r"), "must be finite");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
+  Require(AllFinite(c_cm), fn, Argument("c_cm"), "must be finite");
   const Eigen::Matrix4d A_cl = space.A_r - space.B_r * K_r;  // eqs. (8)-(9)
   const double duration = Duration(A_cl, options, fn);
   const double dt = options.time_step;
@@ -163,10 +165,11 @@ double PeakComAcceleration(const StrategySpace& space,
                            const Eigen::Vector2d& theta0,
                            const Eigen::Vector2d& c_cm) {
   const char* fn = "PeakComAcceleration";
-  Require(AllFinite(theta0) && AllFinite(c_cm), fn,
-          "theta0 and c_cm must be finite");
-  Require(AllFinite(gains.K1) && std::isfinite(gains.sigma) && gains.sigma > 0.0,
-          fn, "gains.K1 must be finite and gains.sigma > 0");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
+  Require(AllFinite(c_cm), fn, Argument("c_cm"), "must be finite");
+  Require(
+      AllFinite(gains.K1) && std::isfinite(gains.sigma) && gains.sigma > 0.0,
+      fn, Argument("gains.K1"), "must be finite and gains.sigma > 0");
   // eq. (20); the sign follows u = -K x.
   return std::abs(gains.sigma * c_cm.dot(space.B_r2 * gains.K1 * theta0));
 }
@@ -175,13 +178,14 @@ double SigmaForPeakComAcceleration(const StrategySpace& space, double mu,
                                    double peak, const Eigen::Vector2d& theta0,
                                    const GainOptions& options) {
   const char* fn = "SigmaForPeakComAcceleration";
-  Require(std::isfinite(peak) && peak > 0.0, fn, "peak must be finite and > 0");
-  Require(AllFinite(theta0), fn, "theta0 must be finite");
+  Require(std::isfinite(peak) && peak > 0.0, fn, Argument("peak"),
+          "must be finite and > 0");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
   const StrategyGains nominal = ComputeStrategyGains(space, mu, 1.0, options);
   const double unit = PeakComAcceleration(space, nominal, theta0, options.objective.c_cm);
   if (!(unit > 0.0)) {
-    throw NumericalFailure(
-        "SigmaForPeakComAcceleration: theta0 produces no COM acceleration (eq. 20 is zero)");
+    throw NumericalFailure("SigmaForPeakComAcceleration", "theta0",
+                           "produces no COM acceleration (eq. 20 is zero)");
   }
   return peak / unit;  // eq. (20) is linear in sigma
 }
@@ -189,8 +193,9 @@ double SigmaForPeakComAcceleration(const StrategySpace& space, double mu,
 double HipStrategyEffortShare(const StrategySpace& space, const Matrix24& K_r,
                               const Eigen::Vector2d& theta0) {
   const char* fn = "HipStrategyEffortShare";
-  Require(AllFinite(K_r) && AllFinite(theta0), fn, "K_r and theta0 must be finite");
-  Require(theta0.norm() > 0.0, fn, "theta0 must not be zero");
+  Require(AllFinite(K_r), fn, Argument("K_r"), "must be finite");
+  Require(AllFinite(theta0), fn, Argument("theta0"), "must be finite");
+  Require(theta0.norm() > 0.0, fn, Argument("theta0"), "must not be zero");
   const Eigen::Matrix4d A_cl = space.A_r - space.B_r * K_r;
   SlowestDecayRate(A_cl, fn);
   // int_0^inf x' M x dt = x0' P x0 with A_cl' P + P A_cl + M = 0.

@@ -35,8 +35,7 @@ bool StrategySpaceOptions::IsValid(std::string* error) const {
 }
 
 StrategySpace MakeStrategySpace(const StrategySpaceOptions& options) {
-  std::string error;
-  Require(options.IsValid(&error), "MakeStrategySpace", "options.", error);
+  RequireValid(options, "MakeStrategySpace");
   StrategySpace space;
   space.basis = options.basis;
   space.B_r2 << options.basis.row(0), options.basis.row(2);  // eq. (10)
