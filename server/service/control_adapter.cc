@@ -1,6 +1,11 @@
 // DesignLqr and SimulateTrials -> core/control (DIP model of Table 1 /
 // de Leva scaling, App. 4 discretizations, CARE/DARE with verified
 // residual, seeded simulators of eq. (14) and of the nonlinear DIP).
+// Normalize checks proto shapes, limits, enum values and option
+// combinations; the numerical preconditions (sizes relative to each other,
+// symmetry and definiteness of the weights, stabilizability, ranges of the
+// body and simulation parameters) are the core's, mapped to the request
+// fields by LqrArguments() / SimulateArguments().
 #include <cmath>
 
 #include "balance/v1/control.pb.h"
@@ -29,15 +34,6 @@ void CheckPendulumParameters(const balance::v1::DoublePendulumParameters& p,
   const bool mass = p.body_mass_kg() != 0, height = p.body_height_m() != 0;
   if (mass != height) {
     v->Add(field, "body_mass_kg and body_height_m go together (both 0 = Table 1)");
-    return;
-  }
-  if (mass && (!std::isfinite(p.body_mass_kg()) || p.body_mass_kg() < 10 ||
-               p.body_mass_kg() > 400)) {
-    v->Add(Path(field, "body_mass_kg"), "must be in [10, 400] kg");
-  }
-  if (height && (!std::isfinite(p.body_height_m()) || p.body_height_m() < 0.5 ||
-                 p.body_height_m() > 2.6)) {
-    v->Add(Path(field, "body_height_m"), "must be in [0.5, 2.6] m");
   }
 }
 
@@ -59,7 +55,6 @@ Status NormalizeLqr(DesignLqrRequest* r, const ServiceLimits&) {
   if (!v.empty()) return v.ToStatus();
   const bool custom_plant = !IsEmpty(r->state_matrix()) || !IsEmpty(r->input_matrix());
   const bool discrete = r->time_domain() == balance::v1::TIME_DOMAIN_DISCRETE;
-  int n = 4, m = 2;  // DIP sizes
   if (custom_plant) {
     if (r->has_double_pendulum()) v.Add("double_pendulum", "give either a plant or double_pendulum, not both");
     if (r->lqr_case() != balance::v1::LQR_CASE_UNSPECIFIED) {
@@ -70,22 +65,15 @@ Status NormalizeLqr(DesignLqrRequest* r, const ServiceLimits&) {
             "only applies to the double pendulum (give a discrete plant directly)");
     }
     if (!CheckMatrix(r->state_matrix(), "state_matrix", -1, -1, true, &v)) return v.ToStatus();
-    n = static_cast<int>(r->state_matrix().rows());
-    if (r->state_matrix().cols() != r->state_matrix().rows()) {
-      v.Add("state_matrix", "must be square");
-      return v.ToStatus();
-    }
-    if (n > kMaxStates) {
+    if (r->state_matrix().rows() > kMaxStates || r->state_matrix().cols() > kMaxStates) {
       v.Add("state_matrix", "must be at most 64 x 64");
       return v.ToStatus();
     }
-    if (!CheckMatrix(r->input_matrix(), "input_matrix", n, -1, true, &v)) return v.ToStatus();
-    m = static_cast<int>(r->input_matrix().cols());
+    CheckMatrix(r->input_matrix(), "input_matrix", -1, -1, true, &v);
   } else {
     CheckPendulumParameters(r->double_pendulum(), "double_pendulum", &v);
     if (discrete) {
       if (r->sample_period_s() == 0) r->set_sample_period_s(kDefaultDt);
-      CheckPositive(r->sample_period_s(), "sample_period_s", &v);
       if (r->discretization() == balance::v1::DISCRETIZATION_UNSPECIFIED) {
         r->set_discretization(balance::v1::DISCRETIZATION_SEMI_IMPLICIT_EULER);
       }
@@ -99,8 +87,8 @@ Status NormalizeLqr(DesignLqrRequest* r, const ServiceLimits&) {
       v.Add("lqr_case", "give either lqr_case or state_weight/input_weight");
     }
   } else {
-    CheckMatrix(r->state_weight(), "state_weight", n, n, true, &v);
-    CheckMatrix(r->input_weight(), "input_weight", m, m, true, &v);
+    CheckMatrix(r->state_weight(), "state_weight", -1, -1, true, &v);
+    CheckMatrix(r->input_weight(), "input_weight", -1, -1, true, &v);
   }
   return v.ToStatus();
 }
@@ -173,10 +161,12 @@ Status NormalizeSimulate(SimulateTrialsRequest* r, const ServiceLimits& limits) 
     v.Add("model", "one of scalar or pendulum is required");
     return v.ToStatus();
   }
-  if (r->trial_count() == 0) v.Add("trial_count", "must be >= 1");
+  // Stricter than the simulators' num_samples >= 1: a recording needs two
+  // samples to identify anything.
   if (r->samples_per_trial() < 2) v.Add("samples_per_trial", "must be >= 2");
   if (r->sample_period_s() == 0) r->set_sample_period_s(kDefaultDt);
-  CheckPositive(r->sample_period_s(), "sample_period_s", &v);
+  // The scalar simulator has no time step, so its period is checked here.
+  if (r->has_scalar()) CheckPositive(r->sample_period_s(), "sample_period_s", &v);
   const uint64_t channels = r->has_scalar() ? 1 : 4;
   const uint64_t values = uint64_t{r->trial_count()} * r->samples_per_trial() * channels;
   if (values > limits.max_simulated_values) {
@@ -185,25 +175,21 @@ Status NormalizeSimulate(SimulateTrialsRequest* r, const ServiceLimits& limits) 
                                    std::to_string(limits.max_simulated_values));
   }
   if (r->has_scalar()) {
-    const auto& s = r->scalar();
-    if (!std::isfinite(s.a()) || std::abs(s.a()) >= 1) v.Add("scalar.a", "must satisfy |a| < 1");
-    CheckPositive(s.process_noise_sd(), "scalar.process_noise_sd", &v);
-    CheckNonNegative(s.measurement_noise_sd(), "scalar.measurement_noise_sd", &v);
+    // Stricter than the simulator's sigma_w >= 0: without process noise
+    // the stationary series is identically zero.
+    CheckPositive(r->scalar().process_noise_sd(), "scalar.process_noise_sd", &v);
   } else {
     auto* p = r->mutable_pendulum();
     CheckPendulumParameters(p->double_pendulum(), "pendulum.double_pendulum", &v);
     if (!balance::v1::LqrCase_IsValid(p->lqr_case())) v.Add("pendulum.lqr_case", "unknown enum value");
     if (!IsEmpty(p->gain())) {
-      CheckMatrix(p->gain(), "pendulum.gain", 2, 4, false, &v);
+      CheckMatrix(p->gain(), "pendulum.gain", -1, -1, false, &v);
       if (p->lqr_case() != balance::v1::LQR_CASE_UNSPECIFIED) {
         v.Add("pendulum.lqr_case", "give either gain or lqr_case");
       }
     } else if (p->lqr_case() == balance::v1::LQR_CASE_UNSPECIFIED) {
       p->set_lqr_case(balance::v1::LQR_CASE_1);
     }
-    CheckNonNegative(p->sensory_noise_sd(), "pendulum.sensory_noise_sd", &v);
-    CheckNonNegative(p->motor_noise_sd(), "pendulum.motor_noise_sd", &v);
-    CheckNonNegative(p->measurement_noise_sd(), "pendulum.measurement_noise_sd", &v);
   }
   return v.ToStatus();
 }
@@ -271,6 +257,41 @@ Status ComputeSimulate(const SimulateTrialsRequest& r, SimulateTrialsResponse* o
 }
 #endif
 
+// DesignLqr: SolveContinuousLqr / SolveDiscreteLqr name A, B, Q, R; the DIP
+// path adds FromBodyMassAndHeight and ContinuousToDiscrete (dt, method).
+ArgumentMap LqrArguments() {
+  return ArgumentMap{
+      {"A", "state_matrix"},
+      {"B", "input_matrix"},
+      {"Q", "state_weight"},
+      {"R", "input_weight"},
+      {"mass_kg", "double_pendulum.body_mass_kg"},
+      {"height_m", "double_pendulum.body_height_m"},
+      {"dt", "sample_period_s"},
+      {"method", "discretization"},
+  };
+}
+
+// SimulateTrials: SimulateScalarSystem and SimulateDip name their options
+// (distinct members but for num_samples / num_trials, which mean the same
+// field) and the gain K; FromBodyMassAndHeight the body.
+ArgumentMap SimulateArguments() {
+  return ArgumentMap{
+      {"options.a", "scalar.a"},
+      {"options.sigma_w", "scalar.process_noise_sd"},
+      {"options.sigma_v", "scalar.measurement_noise_sd"},
+      {"options.num_samples", "samples_per_trial"},
+      {"options.num_trials", "trial_count"},
+      {"options.dt", "sample_period_s"},
+      {"options.sensory_noise_sd", "pendulum.sensory_noise_sd"},
+      {"options.motor_noise_sd", "pendulum.motor_noise_sd"},
+      {"options.measurement_noise_sd", "pendulum.measurement_noise_sd"},
+      {"K", "pendulum.gain"},
+      {"mass_kg", "pendulum.double_pendulum.body_mass_kg"},
+      {"height_m", "pendulum.double_pendulum.body_height_m"},
+  };
+}
+
 }  // namespace
 
 std::vector<MethodSpec> ControlMethods() {
@@ -279,9 +300,11 @@ std::vector<MethodSpec> ControlMethods() {
   out.push_back(MakeMethod<DesignLqrRequest, DesignLqrResponse>(
       "DesignLqr", "/v1:designLqr", "core/control", true, "state_matrix",
       &NormalizeLqr, &ComputeLqr));
+  out.back().arguments = LqrArguments();
   out.push_back(MakeMethod<SimulateTrialsRequest, SimulateTrialsResponse>(
       "SimulateTrials", "/v1:simulateTrials", "core/control", true, "model",
       &NormalizeSimulate, &ComputeSimulate));
+  out.back().arguments = SimulateArguments();
 #else
   (void)&NormalizeLqr;
   (void)&NormalizeSimulate;

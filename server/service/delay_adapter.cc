@@ -2,7 +2,9 @@
 // (eq. 6-7), D-subdivision boundary, node-spiral separation line, fastest
 // decay point (p*, d*, gamma*), closest point (p^, d^) in the dimensionless
 // plane, worst-case gamma_1 under +-r gain errors (eq. 8), gamma_1 grid and
-// an SVG chart.
+// an SVG chart. Normalize checks proto shapes, limits, enum values and
+// fills defaults; the plant (a > 0, tau > 0, a tau^2 < 2), gains and
+// sensitivity fraction are the core's checks, mapped by DelayArguments().
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include "balance/v1/delay.pb.h"
 #include "server/service/adapters.h"
 #include "server/service/delay_adapter.h"
+#include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
 #if BID_HAVE_DELAY
@@ -35,27 +38,12 @@ constexpr int kMaxPoints = 10000;
 
 Status Normalize(AnalyzeDelayStabilityRequest* r, const ServiceLimits& limits) {
   Violations v;
-  CheckPositive(r->a_per_s2(), "a_per_s2", &v);
-  CheckPositive(r->tau_s(), "tau_s", &v);
-  if (v.empty() && r->a_per_s2() * r->tau_s() * r->tau_s() >= 2.0) {
-    v.Add("tau_s", "a * tau^2 must be < 2: no (p, d) stabilizes this plant");
-  }
   if (r->roots_per_point() == 0) r->set_roots_per_point(kDefaultRoots);
+  // Checked here although RootOptions checks it too: the core sees it only
+  // when points are given, and it is part of the cache key either way.
   if (r->roots_per_point() > kMaxRoots) v.Add("roots_per_point", "must be <= 20");
   if (r->points_size() > kMaxPoints) v.Add("points", "at most 10000 points");
-  for (int i = 0; i < r->points_size(); ++i) {
-    CheckFinite(r->points(i).p_per_s2(), Path(Index("points", i), "p_per_s2"), &v);
-    CheckFinite(r->points(i).d_per_s(), Path(Index("points", i), "d_per_s"), &v);
-  }
-  if (r->has_measured()) {
-    CheckFinite(r->measured().p_per_s2(), "measured.p_per_s2", &v);
-    CheckFinite(r->measured().d_per_s(), "measured.d_per_s", &v);
-  }
   if (r->sensitivity_fraction() == 0) r->set_sensitivity_fraction(0.1);
-  if (!std::isfinite(r->sensitivity_fraction()) || r->sensitivity_fraction() <= 0 ||
-      r->sensitivity_fraction() > 0.9) {
-    v.Add("sensitivity_fraction", "must be in (0, 0.9]");
-  }
   // Unspecified = the paper's Fig. 4 reading (normalized so both spellings
   // share one cache key).
   if (r->sensitivity_mode() == balance::v1::SENSITIVITY_MODE_UNSPECIFIED) {
@@ -107,8 +95,15 @@ Status Compute(const AnalyzeDelayStabilityRequest& r, AnalyzeDelayStabilityRespo
   ro.num_roots = static_cast<int>(r.roots_per_point());
   for (const auto& pt : r.points()) {
     if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
-    const dl::RightmostRoots roots =
-        dl::ComputeRightmostRoots(plant, pt.p_per_s2(), pt.d_per_s(), ro);
+    // The gains p, d of point i are qualified as its request fields.
+    const std::string point = Index("points", out->point_roots_size());
+    const dl::RightmostRoots roots = QualifiedCall(
+        [&point](const std::string& a) {
+          if (a == "p") return Path(point, "p_per_s2");
+          if (a == "d") return Path(point, "d_per_s");
+          return a;
+        },
+        [&] { return dl::ComputeRightmostRoots(plant, pt.p_per_s2(), pt.d_per_s(), ro); });
     auto* pr = out->add_point_roots();
     *pr->mutable_point() = pt;
     for (const auto& z : roots.roots) {
@@ -183,6 +178,25 @@ Status Compute(const AnalyzeDelayStabilityRequest&, AnalyzeDelayStabilityRespons
 constexpr bool kAvailable = false;
 #endif
 
+// Every core/delay function names the plant ("plant.a", "plant.tau"; a
+// tau^2 >= 2 names "plant", the delay being what makes it unstabilizable);
+// the per-point gains are qualified in Compute.
+ArgumentMap DelayArguments() {
+  return ArgumentMap{
+      {"plant.a", "a_per_s2"},
+      {"plant.tau", "tau_s"},
+      {"plant", "tau_s"},
+      {"points", "points"},
+      {"options.num_roots", "roots_per_point"},
+      {"p_bar", "measured.p_per_s2"},
+      {"d_bar", "measured.d_per_s"},
+      {"relative_perturbation", "sensitivity_fraction"},
+      {"options.relative_perturbation", "sensitivity_fraction"},
+      {"p_values", "grid"},
+      {"d_values", "grid"},
+  };
+}
+
 }  // namespace
 
 std::string RenderStabilityChartSvg(const AnalyzeDelayStabilityRequest& request,
@@ -250,6 +264,7 @@ std::vector<MethodSpec> DelayMethods() {
   out.push_back(MakeMethod<AnalyzeDelayStabilityRequest, AnalyzeDelayStabilityResponse>(
       "AnalyzeDelayStability", "/v1:analyzeDelayStability", "core/delay", kAvailable,
       "a_per_s2", &Normalize, &Compute));
+  out.back().arguments = DelayArguments();
   return out;
 }
 

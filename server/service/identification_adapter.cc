@@ -1,10 +1,11 @@
 // IdentifySystem -> core/identification (CR(m) eq. 9, CR at lag k eq. 8,
-// OLS eq. 21). Validation with field paths happens here, before the core
-// re-checks everything itself.
-#include <Eigen/LU>
-
+// OLS eq. 21). Normalize checks what the core cannot know (proto shapes,
+// limits, enum values, option combinations) and fills defaults; every
+// numerical precondition (H invertible, trials long enough, ...) is the
+// core's, reported on the request field through IdentificationArguments().
 #include "balance/v1/identification.pb.h"
 #include "server/service/adapters.h"
+#include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
 #include "server/service/control_adapter.h"
@@ -47,21 +48,17 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     v.Add("estimator", "unknown enum value");
     return v.ToStatus();
   }
-  // Lags the estimator needs, so "too few samples for m" names the trial.
-  int needed_samples = 2;
   switch (r->estimator()) {
     case balance::v1::ESTIMATOR_CR:
       if (r->auto_lag()) {
         if (r->max_lag() != 0) v.Add("max_lag", "must be 0 when auto_lag is true");
       } else {
         if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
-        needed_samples = static_cast<int>(r->max_lag()) + 2;  // N_i > m + 1
       }
       break;
     case balance::v1::ESTIMATOR_CR_SINGLE_LAG:
       if (r->max_lag() == 0) v.Add("max_lag", "must be >= 1 (the lag k of eq. 8)");
       if (r->auto_lag()) v.Add("auto_lag", "only applies to ESTIMATOR_CR");
-      needed_samples = static_cast<int>(r->max_lag()) + 2;  // N_i > k + 1
       break;
     case balance::v1::ESTIMATOR_OLS:
       if (r->max_lag() != 0) r->clear_max_lag();  // unused: same key
@@ -73,7 +70,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
         r->set_auto_lag(true);
         r->set_max_lag(kDefaultLags);
       }
-      needed_samples = static_cast<int>(r->max_lag()) + 2;  // N_i > p + 1
       if (r->jackknife()) v.Add("jackknife", "not offered for ESTIMATOR_MVAR");
       break;
     default:
@@ -86,18 +82,18 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     v.Add("recording", "is required");
     return v.ToStatus();
   }
-  CheckRecording(r->recording(), "recording", limits, needed_samples, &v);
+  // Trial lengths against the lags are the core's check (trials[i] ->
+  // recording.trials[i].data).
+  CheckRecording(r->recording(), "recording", limits, 1, &v);
   const int nz = static_cast<int>(r->recording().channel_count());
+  // H is n_z x n_z here because an identity H is normalized away (it must
+  // be the identity of the recording's channels); its invertibility
+  // (sigma_min / sigma_max) is the core's check (options.H).
   if (r->has_measurement_matrix()) {
     if (CheckMatrix(r->measurement_matrix(), "measurement_matrix", nz, nz,
                     false, &v)) {
       if (IsIdentity(r->measurement_matrix())) {
         r->clear_measurement_matrix();  // identity is the default: same key
-      } else {
-        Eigen::FullPivLU<Eigen::MatrixXd> lu(ToEigen(r->measurement_matrix()));
-        if (!lu.isInvertible()) {
-          v.Add("measurement_matrix", "must be invertible (H is singular)");
-        }
       }
     } else if (IsEmpty(r->measurement_matrix())) {
       r->clear_measurement_matrix();
@@ -150,6 +146,39 @@ void FillDiagnostics(const id::EstimateDiagnostics& diag, IdentifySystemResponse
   }
 }
 
+#if BID_HAVE_CONTROL
+// eq. (13) on the continuous closed loop d2c(A) (App. 4), and its jackknife
+// standard errors.
+Status ComputeGains(const IdentifySystemRequest& r, const id::Estimate& e,
+                    IdentifySystemResponse* out, const CallContext& ctx) {
+  namespace ctl = balance::control;
+  const auto& pp = r.plant().double_pendulum();
+  const ctl::DipParameters params =
+      pp.body_mass_kg() > 0
+          ? ctl::DipParameters::FromBodyMassAndHeight(pp.body_mass_kg(), pp.body_height_m())
+          : ctl::DipParameters::Table1();
+  const ctl::LinearModel lin = ctl::LinearizeDipUpright(params);
+  const ctl::DiscretizationMethod method =
+      r.plant().discretization() == balance::v1::DISCRETIZATION_ZERO_ORDER_HOLD
+          ? ctl::DiscretizationMethod::kZeroOrderHold
+          : ctl::DiscretizationMethod::kSemiImplicitEuler;
+  const double dt = r.recording().sample_period_s();
+  // eq. (13) on the continuous closed loop d2c(A) (App. 4).
+  FromEigen(ctl::EstimateContinuousGainFromDiscrete(lin, e.A, dt, method).K,
+            out->mutable_controller_gain());
+  if (r.jackknife() && e.jackknife_replicates.size() >= 2) {
+    std::vector<Eigen::MatrixXd> gains;
+    for (const Eigen::MatrixXd& rep : e.jackknife_replicates) {
+      if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
+      gains.push_back(ctl::EstimateContinuousGainFromDiscrete(lin, rep, dt, method).K);
+    }
+    FromEigen(id::JackknifeStandardErrors(gains),
+              out->mutable_controller_gain_standard_error());
+  }
+  return Status::Ok();
+}
+#endif
+
 Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
                const CallContext& ctx) {
   id::TrialSet data;
@@ -164,8 +193,11 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
   options.remove_mean = !r.keep_mean();
   if (r.has_measurement_matrix()) options.H = ToEigen(r.measurement_matrix());
   options.compute_standard_errors = r.jackknife();
-  std::string error;
-  if (!options.IsValid(&error)) return Status(Code::kInvalidArgument, error);
+  // "trials" as a whole (too short to choose m) is the request's trial list;
+  // an element "trials[i]" maps to its data through IdentificationArguments.
+  const auto whole_set = [](const std::string& a) {
+    return a == "trials" ? std::string("recording.trials") : a;
+  };
 
   if (r.estimator() == balance::v1::ESTIMATOR_MVAR) {
     id::MvarOptions mo;
@@ -173,7 +205,8 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
     mo.max_order = static_cast<int>(r.max_lag());
     mo.remove_mean = options.remove_mean;
     mo.H = options.H;
-    const id::MvarEstimate m = id::EstimateMvar(data, mo);
+    const id::MvarEstimate m =
+        QualifiedCall(whole_set, [&] { return id::EstimateMvar(data, mo); });
     FromEigen(m.Companion(), out->mutable_closed_loop());
     for (const Eigen::MatrixXd& a : m.coefficients) FromEigen(a, out->add_mvar_coefficients());
     FillDiagnostics(m.diagnostics, out);
@@ -184,7 +217,8 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
     case balance::v1::ESTIMATOR_CR:
       if (r.poincare_sections()) {
         // App. 5: the CR(m) return map and its largest-modulus eigenvalue.
-        id::FloquetResult f = id::EstimateFloquetMultiplier(data, options);
+        id::FloquetResult f = QualifiedCall(
+            whole_set, [&] { return id::EstimateFloquetMultiplier(data, options); });
         auto* fm = out->mutable_floquet();
         fm->mutable_multiplier()->set_real(f.multiplier.real());
         fm->mutable_multiplier()->set_imag(f.multiplier.imag());
@@ -193,14 +227,16 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
         fm->set_orbitally_stable(f.modulus < 1.0);
         e = std::move(f.map);
       } else {
-        e = id::EstimateCr(data, options);
+        e = QualifiedCall(whole_set, [&] { return id::EstimateCr(data, options); });
       }
       break;
     case balance::v1::ESTIMATOR_CR_SINGLE_LAG:
-      e = id::EstimateCrAtLag(data, static_cast<int>(r.max_lag()), options);
+      e = QualifiedCall(whole_set, [&] {
+        return id::EstimateCrAtLag(data, static_cast<int>(r.max_lag()), options);
+      });
       break;
     case balance::v1::ESTIMATOR_OLS:
-      e = id::EstimateOls(data, options);
+      e = QualifiedCall(whole_set, [&] { return id::EstimateOls(data, options); });
       break;
     default:
       return Status(Code::kUnimplemented, "estimator not available");
@@ -212,30 +248,10 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
   FillDiagnostics(e.diagnostics, out);
 #if BID_HAVE_CONTROL
   if (r.has_plant()) {
-    namespace ctl = balance::control;
-    const auto& pp = r.plant().double_pendulum();
-    const ctl::DipParameters params =
-        pp.body_mass_kg() > 0
-            ? ctl::DipParameters::FromBodyMassAndHeight(pp.body_mass_kg(), pp.body_height_m())
-            : ctl::DipParameters::Table1();
-    const ctl::LinearModel lin = ctl::LinearizeDipUpright(params);
-    const ctl::DiscretizationMethod method =
-        r.plant().discretization() == balance::v1::DISCRETIZATION_ZERO_ORDER_HOLD
-            ? ctl::DiscretizationMethod::kZeroOrderHold
-            : ctl::DiscretizationMethod::kSemiImplicitEuler;
-    const double dt = r.recording().sample_period_s();
-    // eq. (13) on the continuous closed loop d2c(A) (App. 4).
-    FromEigen(ctl::EstimateContinuousGainFromDiscrete(lin, e.A, dt, method).K,
-              out->mutable_controller_gain());
-    if (r.jackknife() && e.jackknife_replicates.size() >= 2) {
-      std::vector<Eigen::MatrixXd> gains;
-      for (const Eigen::MatrixXd& rep : e.jackknife_replicates) {
-        if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
-        gains.push_back(ctl::EstimateContinuousGainFromDiscrete(lin, rep, dt, method).K);
-      }
-      FromEigen(id::JackknifeStandardErrors(gains),
-                out->mutable_controller_gain_standard_error());
-    }
+    // The gain step's core arguments (mass_kg, A_d, A_cl_hat, replicates)
+    // are qualified "plant.*" so they cannot clash with the estimator's.
+    return QualifiedCall(Prefixed("plant"),
+                         [&] { return ComputeGains(r, e, out, ctx); });
   }
 #endif
   return Status::Ok();
@@ -249,6 +265,32 @@ Status Compute(const IdentifySystemRequest&, IdentifySystemResponse*,
 constexpr bool kAvailable = false;
 #endif
 
+// Core argument -> request field. EstimateCr/CrAtLag/Ols/Mvar and the
+// Floquet map name the trial set and the options; the gain step is
+// qualified "plant.*" in Compute.
+ArgumentMap IdentificationArguments() {
+  return ArgumentMap{
+      {"sample_period", "recording.sample_period_s"},
+      {"trials", "recording.trials", ".data"},
+      {"recording", "recording"},
+      {"autocorrelation", "recording.trials"},
+      {"options.H", "measurement_matrix"},
+      {"options.m", "max_lag"},
+      {"options.max_automatic_m", "max_lag"},
+      {"options.order", "max_lag"},
+      {"options.max_order", "max_lag"},
+      {"k", "max_lag"},
+      {"lags", "max_lag"},
+      {"plant.mass_kg", "plant.double_pendulum.body_mass_kg"},
+      {"plant.height_m", "plant.double_pendulum.body_height_m"},
+      {"plant.dt", "recording.sample_period_s"},
+      {"plant.method", "plant.discretization"},
+      // d2c of the estimate: no real ZOH logarithm (App. 4).
+      {"plant.A_d", "plant.discretization"},
+      {"plant.replicates", "jackknife"},
+  };
+}
+
 }  // namespace
 
 std::vector<MethodSpec> IdentificationMethods() {
@@ -256,6 +298,7 @@ std::vector<MethodSpec> IdentificationMethods() {
   out.push_back(MakeMethod<IdentifySystemRequest, IdentifySystemResponse>(
       "IdentifySystem", "/v1:identifySystem", "core/identification",
       kAvailable, "recording", &Normalize, &Compute));
+  out.back().arguments = IdentificationArguments();
   return out;
 }
 

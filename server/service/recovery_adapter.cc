@@ -1,11 +1,15 @@
 // FitDelayedPd -> core/recovery (Zelei et al. 2021 eq. 11: tau sweep with
 // closed-form (p, d), optional Ceres refinement; subject summary with the
-// t-tests of Tables 1-2) + core/delay ((p*, d*), (p^, d^)).
+// t-tests of Tables 1-2) + core/delay ((p*, d*), (p^, d^)). Normalize
+// checks proto shapes, limits, enum values and the window start against the
+// recording length; finiteness, the marker geometry of eq. (9), the body
+// and the window are the core's checks, mapped by RecoveryArguments().
 #include <cmath>
 
 #include "balance/v1/delay.pb.h"
 #include "core/common/check.h"
 #include "server/service/adapters.h"
+#include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
 #if BID_HAVE_RECOVERY
@@ -23,8 +27,8 @@ using balance::v1::FitDelayedPdResponse;
 
 constexpr int kMarkers = 5;  // ankle, knee, hip, shoulder, head (eq. 9)
 
-// Shape, finiteness and the "above the ankle" rule of eq. (9), so that a
-// bad marker set is named before the core sees it.
+// Shape of the marker arrays (finiteness and the "above the ankle" rule of
+// eq. (9) are ComputeTiltAngle's).
 void CheckMarkers(const balance::v1::SagittalMarkers& m, const std::string& field,
                   Violations* v) {
   if (m.x_size() != m.z_size()) {
@@ -36,21 +40,6 @@ void CheckMarkers(const balance::v1::SagittalMarkers& m, const std::string& fiel
     return;
   }
   if (m.x_size() / kMarkers < 16) v->Add(Path(field, "x"), "needs at least 16 samples");
-  for (int k = 0; k < m.x_size(); ++k) {
-    if (!std::isfinite(m.x(k)) || !std::isfinite(m.z(k))) {
-      v->Add(Path(field, std::isfinite(m.x(k)) ? "z" : "x"),
-             "every coordinate must be finite (NaN/Infinity rejected)");
-      return;
-    }
-  }
-  for (int t = 0; t < m.z_size() / kMarkers; ++t) {
-    for (int i = 1; i < kMarkers; ++i) {
-      if (!(m.z(kMarkers * t + i) > m.z(kMarkers * t))) {
-        v->Add(Path(field, "z"), "every marker must be above the ankle (z_i > z_0, eq. 9)");
-        return;
-      }
-    }
-  }
 }
 
 // A given window start (t1_s or release_time_s) must leave the delay range
@@ -95,12 +84,6 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
     } else {
       total += t.tilt_rad_size();
       if (t.tilt_rad_size() < 16) v.Add(Path(field, "tilt_rad"), "needs at least 16 samples");
-      for (double x : t.tilt_rad()) {
-        if (!std::isfinite(x)) {
-          v.Add(Path(field, "tilt_rad"), "every sample must be finite (NaN/Infinity rejected)");
-          break;
-        }
-      }
     }
     if (!balance::v1::PushDirection_IsValid(t.direction())) {
       v.Add(Path(field, "direction"), "unknown enum value");
@@ -117,16 +100,13 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
     }
   }
   if (total > limits.max_total_values) v.Add("trials", "too many samples in total");
+  // The time axis is built here from sample_period_s, so the core sees
+  // only its consequences (recording.time_s).
   CheckPositive(r->sample_period_s(), "sample_period_s", &v);
-  CheckNonNegative(r->a_per_s2(), "a_per_s2", &v);
-  if (r->a_per_s2() == 0) {
-    CheckPositive(r->body().mass_kg(), "body.mass_kg", &v);
-    CheckPositive(r->body().height_m(), "body.height_m", &v);
-    CheckNonNegative(r->body().com_height_m(), "body.com_height_m", &v);
-  } else if (r->has_body()) {
+  CheckNonNegative(r->a_per_s2(), "a_per_s2", &v);  // 0 = from the body
+  if (r->a_per_s2() != 0 && r->has_body()) {
     r->clear_body();  // a given directly: the body does not matter (same key)
   }
-  CheckPositive(r->fit_window_s(), "fit_window_s", &v);
   return v.ToStatus();
 }
 
@@ -147,8 +127,8 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
     rc::SubjectBody body;
     body.mass_kg = r.body().mass_kg();
     body.height_m = r.body().height_m();
-    if (r.body().com_height_m() > 0) body.com_height_m = r.body().com_height_m();
-    a = rc::ComputeInvertedPendulum(body).a;  // eq. (4)
+    if (r.body().com_height_m() != 0) body.com_height_m = r.body().com_height_m();  // 0 = default
+    a = rc::ComputeInvertedPendulum(body).a;  // eq. (4); names body.*
   }
   out->set_a_per_s2(a);
   rc::RecoveryFitOptions options;
@@ -158,12 +138,17 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
   for (int i = 0; i < r.trials_size(); ++i) {
     if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
     const auto& t = r.trials(i);
+    const std::string trial = Index("trials", i);
+    const std::string field = Path(trial, t.has_markers() ? "markers" : "tilt_rad");
     rc::RecoveryRecording rec;
     if (t.has_markers()) {
       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, kMarkers, Eigen::RowMajor>;
       const Eigen::Index n = t.markers().x_size() / kMarkers;
-      rec.theta_rad = rc::ComputeTiltAngle(Eigen::Map<const RowMajor>(t.markers().x().data(), n, kMarkers),
-                                           Eigen::Map<const RowMajor>(t.markers().z().data(), n, kMarkers));
+      // x, z of trial i: "trials[i].markers.x" / ".z".
+      rec.theta_rad = QualifiedCall(Prefixed(Path(trial, "markers")), [&] {
+        return rc::ComputeTiltAngle(Eigen::Map<const RowMajor>(t.markers().x().data(), n, kMarkers),
+                                    Eigen::Map<const RowMajor>(t.markers().z().data(), n, kMarkers));
+      });
     } else {
       rec.theta_rad = Eigen::Map<const Eigen::VectorXd>(t.tilt_rad().data(), t.tilt_rad_size());
     }
@@ -175,15 +160,24 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
       o.window.max_excursion_time_s = t.release_time_s();
       o.start_model = rc::FitStartModel::kForceRelease;
     }
-    rc::RecoveryFit fit;
-    const std::string field = Path(Index("trials", i), t.has_markers() ? "markers" : "tilt_rad");
-    try {
-      fit = rc::FitRecovery(rec, a, o);
-    } catch (const balance::InvalidInput& e) {
-      return Status(Code::kInvalidArgument, field + ": " + e.what(), {FieldViolation{field, e.what()}});
-    } catch (const balance::NumericalFailure& e) {
-      return Status(Code::kFailedPrecondition, field + ": " + e.what(), {FieldViolation{field, e.what()}});
-    }
+    // FitRecovery's arguments are per trial: the recording is trial i's
+    // tilt (or markers), the window start its t1_s / release_time_s, and
+    // the delay range needs history before that start.
+    const std::string start =
+        Path(trial, t.release_time_s() > 0 ? "release_time_s" : t.t1_s() > 0 ? "t1_s" : "");
+    const bool given_start = t.release_time_s() > 0 || t.t1_s() > 0;
+    // Anything else the fit names but a and the options (the recording,
+    // the prepared signals and windows derived from it) is trial i's data.
+    const auto per_trial = [&](const std::string& arg) -> std::string {
+      if (arg == "options.max_excursion_time_s" || arg == "options.window.max_excursion_time_s") {
+        return start;
+      }
+      if (arg == "options.tau_max_s") return given_start ? start : field;
+      if (arg == "a" || arg.rfind("options", 0) == 0) return arg;
+      return field;
+    };
+    const rc::RecoveryFit fit =
+        QualifiedCall(per_trial, [&] { return rc::FitRecovery(rec, a, o); });
     auto* f = out->add_fits();
     f->set_p_per_s2(fit.p);
     f->set_d_per_s(fit.d);
@@ -262,6 +256,19 @@ Status Compute(const FitDelayedPdRequest&, FitDelayedPdResponse*, const CallCont
 constexpr bool kAvailable = false;
 #endif
 
+// ComputeInvertedPendulum names body.*; FitRecovery's per-trial arguments
+// are qualified in Compute as "trials[i].<field>"; its window options
+// (DetectRecoveryWindow's "options.fit_duration_s") are the request's.
+ArgumentMap RecoveryArguments() {
+  return ArgumentMap{
+      {"trials", "trials"},
+      {"body", "body"},
+      {"a", "a_per_s2"},
+      {"options.fit_duration_s", "fit_window_s"},
+      {"options.window.fit_duration_s", "fit_window_s"},
+  };
+}
+
 }  // namespace
 
 std::vector<MethodSpec> RecoveryMethods() {
@@ -269,6 +276,7 @@ std::vector<MethodSpec> RecoveryMethods() {
   out.push_back(MakeMethod<FitDelayedPdRequest, FitDelayedPdResponse>(
       "FitDelayedPd", "/v1:fitDelayedPd", "core/recovery + core/delay", kAvailable,
       "trials", &Normalize, &Compute));
+  out.back().arguments = RecoveryArguments();
   return out;
 }
 

@@ -5,15 +5,11 @@
 // caller-supplied three-link body (eq. 11) and the steady-state Kalman-Bucy
 // estimator of Appendix A.B. FitStrategyObjectives lives in
 // strategy_fit_adapter.cc.
-#include <algorithm>
 #include <cmath>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include "balance/v1/strategy.pb.h"
 #include "server/service/adapters.h"
+#include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
 #if BID_HAVE_STRATEGY
@@ -36,173 +32,86 @@ using balance::v1::AnalyzeStrategiesResponse;
 constexpr double kDefaultStep = 0.005;  // core default: 200 Hz
 constexpr int kMaxSensors = 16;
 
-// Rank of m by singular values, relative tolerance 1e-10.
-Eigen::Index NumericalRank(const Eigen::MatrixXd& m) {
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(m).singularValues();
-  if (sv.size() == 0 || sv(0) == 0.0) return 0;
-  return (sv.array() > 1e-10 * sv(0)).count();
-}
-
-// A_r of eq. (8): a double integrator per joint (the structure of the
-// strategy space, not a body parameter).
-Eigen::Matrix4d StrategySpaceA() {
-  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
-  a.topRightCorner<2, 2>().setIdentity();
-  return a;
-}
-
-bool IsSymmetric(const Eigen::MatrixXd& m) {
-  // Same rule as core/strategy/estimator.cc, so what passes here passes there.
-  return (m - m.transpose()).norm() <= 1e-12 * std::max(1.0, m.norm());
-}
-
+// The proto shape of the body model: ThreeLinkModel holds fixed-size 6 x 6
+// and 6 x 3 matrices. Its structure (eq. 11) and an invertible B_m2 are
+// JointTorqueFeedback's checks.
 void CheckBodyModel(const balance::v1::ThreeLinkModel& m, Violations* v) {
-  const std::string a_field = "body_model.state_matrix", b_field = "body_model.input_matrix";
-  if (CheckMatrix(m.state_matrix(), a_field, 6, 6, true, v)) {
-    const Eigen::MatrixXd a = ToEigen(m.state_matrix());
-    const bool kinematic = a.topLeftCorner(3, 3).isZero(1e-12) &&
-                           a.topRightCorner(3, 3).isIdentity(1e-12);
-    if (!kinematic) {
-      v->Add(a_field, "upper half must be [0 I]: x_m = [angles; rates] (eq. 11)");
-    }
-  }
-  if (CheckMatrix(m.input_matrix(), b_field, 6, 3, true, v)) {
-    const Eigen::MatrixXd b = ToEigen(m.input_matrix());
-    if (!b.topRows(3).isZero(1e-12)) {
-      v->Add(b_field, "upper half must be zero: torques act on the accelerations (eq. 11)");
-    } else if (NumericalRank(b.bottomRows(3)) < 3) {
-      v->Add(b_field, "lower half B_m2 must be invertible (eq. 13 solves with it)");
-    }
-  }
+  CheckMatrix(m.state_matrix(), "body_model.state_matrix", 6, 6, true, v);
+  CheckMatrix(m.input_matrix(), "body_model.input_matrix", 6, 3, true, v);
 }
 
-// Sizes, symmetry and definiteness of the noise model, and the two
-// conditions for a stabilizing filter Riccati solution on A_r (all poles at
-// 0): (A_r, C) observable and (A_r, W^1/2) controllable. Zero D is dropped
-// so that an explicit zero and an absent D share a cache entry.
 constexpr int kMaxSensorStates = 12;
 
-// eq. (A.2) inputs: shapes and finiteness here, detectability of the
-// augmented pair by the core's CARE (reported on `estimator`).
-void CheckSensorEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
+// eq. (A.2) inputs: presence, proto shapes and the size limits here; sizes
+// relative to each other, symmetry and definiteness of the noise PSDs and
+// detectability of the augmented pair are the core's
+// (AugmentWithSensorDynamics, SteadyStateKalmanFilter).
+void CheckSensorEstimator(const balance::v1::KalmanEstimatorRequest& e, Violations* v) {
   const std::string f = "estimator.sensor_dynamics";
-  const auto& s = e->sensor_dynamics();
-  if (!IsEmpty(e->output_matrix())) {
+  const auto& s = e.sensor_dynamics();
+  if (!IsEmpty(e.output_matrix())) {
     v->Add("estimator.output_matrix", "must be empty when sensor_dynamics is set (use its output_matrix)");
   }
-  if (!IsEmpty(e->feedthrough_matrix())) {
+  if (!IsEmpty(e.feedthrough_matrix())) {
     v->Add("estimator.feedthrough_matrix", "must be empty when sensor_dynamics is set");
   }
-  const bool a_ok = CheckMatrix(s.state_matrix(), f + ".state_matrix", -1, -1, true, v) &&
-                    s.state_matrix().rows() == s.state_matrix().cols();
-  if (!a_ok || s.state_matrix().rows() > static_cast<uint32_t>(kMaxSensorStates)) {
-    v->Add(f + ".state_matrix", "must be square, 1 to 12 sensor states");
-    return;
+  if (CheckMatrix(s.state_matrix(), f + ".state_matrix", -1, -1, true, v) &&
+      (s.state_matrix().rows() > static_cast<uint32_t>(kMaxSensorStates) ||
+       s.state_matrix().cols() > static_cast<uint32_t>(kMaxSensorStates))) {
+    v->Add(f + ".state_matrix", "must have at most 12 sensor states");
   }
-  const int q = static_cast<int>(s.state_matrix().rows());
-  CheckMatrix(s.input_matrix(), f + ".input_matrix", q, 4, true, v);
-  const bool c_ok = CheckMatrix(s.output_matrix(), f + ".output_matrix", -1, q, true, v);
-  if (!c_ok || s.output_matrix().rows() > static_cast<uint32_t>(kMaxSensors)) {
-    if (c_ok) v->Add(f + ".output_matrix", "must have at most 16 rows (sensors)");
-    return;
+  CheckMatrix(s.input_matrix(), f + ".input_matrix", -1, -1, true, v);
+  if (CheckMatrix(s.output_matrix(), f + ".output_matrix", -1, -1, true, v) &&
+      s.output_matrix().rows() > static_cast<uint32_t>(kMaxSensors)) {
+    v->Add(f + ".output_matrix", "must have at most 16 rows (sensors)");
   }
-  const int p = static_cast<int>(s.output_matrix().rows());
   if (!IsEmpty(s.feedthrough_matrix())) {
-    CheckMatrix(s.feedthrough_matrix(), f + ".feedthrough_matrix", p, 4, false, v);
+    CheckMatrix(s.feedthrough_matrix(), f + ".feedthrough_matrix", -1, -1, false, v);
   }
-  const std::string w_field = "estimator.process_noise_psd";
-  if (CheckMatrix(e->process_noise_psd(), w_field, 4 + q, 4 + q, true, v)) {
-    const Eigen::MatrixXd W = ToEigen(e->process_noise_psd());
-    if (!IsSymmetric(W) ||
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(W, Eigen::EigenvaluesOnly).eigenvalues()(0) <
-            -1e-12 * std::max(1.0, W.norm())) {
-      v->Add(w_field, "must be symmetric positive semi-definite ((4 + q) x (4 + q) over [x_r; x_s])");
-    }
-  }
-  const std::string v_field = "estimator.sensor_noise_psd";
-  if (CheckMatrix(e->sensor_noise_psd(), v_field, p, p, true, v)) {
-    const Eigen::MatrixXd V = ToEigen(e->sensor_noise_psd());
-    if (!IsSymmetric(V) || Eigen::LLT<Eigen::MatrixXd>(V).info() != Eigen::Success) {
-      v->Add(v_field, "must be symmetric positive definite");
-    }
-  }
+  CheckMatrix(e.process_noise_psd(), "estimator.process_noise_psd", -1, -1, true, v);
+  CheckMatrix(e.sensor_noise_psd(), "estimator.sensor_noise_psd", -1, -1, true, v);
 }
 
+// Presence, proto shapes, limits and the defaults here; the sizes of C, D,
+// W, V against the strategy space, symmetry and definiteness of W and V,
+// (A_r, C) detectable and (A_r, W) free of uncontrollable imaginary-axis
+// modes are SteadyStateKalmanFilter's checks.
 void CheckEstimator(balance::v1::KalmanEstimatorRequest* e, Violations* v) {
+  // 0 = continuous only; the 1 s bound is a service limit (SampleNoiseModel
+  // checks dt > 0).
   if (!std::isfinite(e->sample_period_s()) || e->sample_period_s() < 0 ||
       e->sample_period_s() > 1.0) {
     v->Add("estimator.sample_period_s", "must be 0 (continuous only) or in (0, 1] s");
   }
   if (e->has_sensor_dynamics()) {
-    CheckSensorEstimator(e, v);
+    CheckSensorEstimator(*e, v);
     return;
   }
   const std::string c_field = "estimator.output_matrix";
-  const std::string d_field = "estimator.feedthrough_matrix";
-  const std::string w_field = "estimator.process_noise_psd";
-  const std::string v_field = "estimator.sensor_noise_psd";
-  const Eigen::Matrix4d A = StrategySpaceA();
-  const bool c_ok = CheckMatrix(e->output_matrix(), c_field, -1, 4, true, v);
-  if (c_ok && e->output_matrix().rows() > static_cast<uint32_t>(kMaxSensors)) {
+  if (CheckMatrix(e->output_matrix(), c_field, -1, -1, true, v) &&
+      e->output_matrix().rows() > static_cast<uint32_t>(kMaxSensors)) {
     v->Add(c_field, "must have at most 16 rows (sensors)");
-    return;
   }
-  const int p = c_ok ? static_cast<int>(e->output_matrix().rows()) : -1;
-  if (c_ok) {
-    const Eigen::MatrixXd C = ToEigen(e->output_matrix());
-    Eigen::MatrixXd obs(2 * p, 4);  // A_r^2 = 0: [C; C A_r] spans the rest
-    obs << C, C * A;
-    if (NumericalRank(obs) < 4) {
-      v->Add(c_field, "(A_r, C) must be observable: [C; C A_r] must have rank 4 "
-                      "(A_r has all poles at s = 0, so every state must be sensed)");
-    }
-  }
+  // An explicit zero D and an absent D share a cache entry.
   if (!IsEmpty(e->feedthrough_matrix()) &&
-      CheckMatrix(e->feedthrough_matrix(), d_field, p, 2, false, v) &&
+      CheckMatrix(e->feedthrough_matrix(), "estimator.feedthrough_matrix", -1, -1, false, v) &&
       ToEigen(e->feedthrough_matrix()).isZero(0.0)) {
     e->clear_feedthrough_matrix();
   }
-  if (CheckMatrix(e->process_noise_psd(), w_field, 4, 4, true, v)) {
-    const Eigen::MatrixXd W = ToEigen(e->process_noise_psd());
-    const double w_min =
-        IsSymmetric(W)
-            ? Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(W, Eigen::EigenvaluesOnly)
-                  .eigenvalues()(0)
-            : -1.0;
-    if (!IsSymmetric(W) || w_min < -1e-12 * std::max(1.0, W.norm())) {
-      v->Add(w_field, "must be symmetric positive semi-definite");
-    } else {
-      Eigen::MatrixXd ctrb(4, 8);  // range [W, A_r W] = range [G, A_r G], G G' = W
-      ctrb << W, A * W;
-      if (NumericalRank(ctrb) < 4) {
-        v->Add(w_field, "must excite every mode: [W, A_r W] must have rank 4 "
-                        "(e.g. noise on both joint accelerations)");
-      }
-    }
-  }
-  if (CheckMatrix(e->sensor_noise_psd(), v_field, p, p, true, v) && c_ok) {
-    const Eigen::MatrixXd V = ToEigen(e->sensor_noise_psd());
-    if (!IsSymmetric(V) || Eigen::LLT<Eigen::MatrixXd>(V).info() != Eigen::Success) {
-      v->Add(v_field, "must be symmetric positive definite");
-    }
-  }
+  CheckMatrix(e->process_noise_psd(), "estimator.process_noise_psd", -1, -1, true, v);
+  CheckMatrix(e->sensor_noise_psd(), "estimator.sensor_noise_psd", -1, -1, true, v);
 }
 
 Status Normalize(AnalyzeStrategiesRequest* r, const ServiceLimits&) {
+  // mu, sigma, phi, theta_0, duration and time step are the core's checks
+  // (StrategyArguments()); the limits on the response length are the
+  // service's.
   Violations v;
-  if (!std::isfinite(r->mu()) || r->mu() < 0 || r->mu() >= 1) v.Add("mu", "must be in [0, 1)");
-  CheckPositive(r->sigma(), "sigma", &v);
-  CheckFinite(r->phi_rad(), "phi_rad", &v);
   if (r->initial_angles_rad_size() != 0 && r->initial_angles_rad_size() != 2) {
     v.Add("initial_angles_rad", "must be empty or [ankle, hip]");
   }
-  for (double x : r->initial_angles_rad()) {
-    if (!std::isfinite(x)) v.Add("initial_angles_rad", "must be finite");
-  }
-  CheckNonNegative(r->duration_s(), "duration_s", &v);
   if (r->duration_s() > 600) v.Add("duration_s", "must be <= 600 s");
   if (r->sample_period_s() == 0) r->set_sample_period_s(kDefaultStep);
-  CheckPositive(r->sample_period_s(), "sample_period_s", &v);
   if (v.empty() && r->duration_s() / r->sample_period_s() > 1e6) {
     v.Add("sample_period_s", "duration_s / sample_period_s must be <= 1e6 samples");
   }
@@ -226,19 +135,6 @@ Status Normalize(AnalyzeStrategiesRequest* r, const ServiceLimits&) {
 
 #if BID_HAVE_STRATEGY
 namespace st = balance::strategy;
-
-// Runs f; a core InvalidInput becomes INVALID_ARGUMENT on `field` (the
-// method's primary field "mu" would name the wrong part of the request).
-template <class F>
-Status OnField(const std::string& field, F&& f) {
-  try {
-    f();
-    return Status::Ok();
-  } catch (const balance::InvalidInput& e) {
-    return Status(Code::kInvalidArgument, field + ": " + e.what(),
-                  {FieldViolation{field, e.what()}});
-  }
-}
 
 void SetJointTorques(const Eigen::MatrixXd& torques, double dt, balance::v1::Recording* rec) {
   rec->set_channel_count(3);
@@ -264,12 +160,13 @@ Status ComputeEstimator(const balance::v1::KalmanEstimatorRequest& e,
     const Eigen::MatrixXd D_s = IsEmpty(sd.feedthrough_matrix())
                                     ? Eigen::MatrixXd::Zero(C_s.rows(), 4)
                                     : ToEigen(sd.feedthrough_matrix());
-    st::SensorAugmentedSystem aug;
-    Status s = OnField("estimator.sensor_dynamics", [&] {
-      aug = st::AugmentWithSensorDynamics(space.A_r, space.B_r, ToEigen(sd.state_matrix()),
-                                          ToEigen(sd.input_matrix()), C_s, D_s);  // eq. (A.2)
-    });
-    if (!s.ok()) return s;
+    const st::SensorAugmentedSystem aug =
+        QualifiedCall(PrefixedOr("estimator.sensor_dynamics", {"A_s", "B_s", "C_s", "D_s"},
+                                 "estimator.sensor_dynamics"),
+                      [&] {
+          return st::AugmentWithSensorDynamics(space.A_r, space.B_r, ToEigen(sd.state_matrix()),
+                                               ToEigen(sd.input_matrix()), C_s, D_s);  // eq. (A.2)
+        });
     model.A = aug.A;
     model.B = aug.B;
     model.C = aug.C;
@@ -284,9 +181,14 @@ Status ComputeEstimator(const balance::v1::KalmanEstimatorRequest& e,
   }
   model.W = ToEigen(e.process_noise_psd());
   model.V = ToEigen(e.sensor_noise_psd());
-  st::KalmanFilterSolution k;
-  Status s = OnField("estimator", [&] { k = st::SteadyStateKalmanFilter(model); });
-  if (!s.ok()) return s;
+  // The filter's "model.*" clash with the body model's: qualified
+  // "estimator.*", or "estimator.augmented.*" when C, D and A come from the
+  // sensor dynamics.
+  const st::KalmanFilterSolution k = QualifiedCall(
+      e.has_sensor_dynamics()
+          ? PrefixedOr("estimator.augmented", {"model.W", "model.V"}, "estimator.sensor_dynamics")
+          : PrefixedOr("estimator", {"model.C", "model.D", "model.W", "model.V"}, "estimator"),
+      [&] { return st::SteadyStateKalmanFilter(model); });
   FromEigen(k.gain, out->mutable_gain());
   FromEigen(k.covariance, out->mutable_covariance());
   FromEigen(k.estimator_A, out->mutable_estimator_state_matrix());
@@ -296,13 +198,15 @@ Status ComputeEstimator(const balance::v1::KalmanEstimatorRequest& e,
   FromEigen(model.B, out->mutable_input_matrix());
   if (e.sample_period_s() > 0) {
     auto* d = out->mutable_discrete();
-    st::SampledNoiseModel sampled;
-    st::DiscreteKalmanFilterSolution dk;
-    s = OnField("estimator.sample_period_s", [&] {
-      sampled = st::SampleNoiseModel(model.A, model.W, model.V, e.sample_period_s());
-      dk = st::SteadyStateDiscreteKalmanFilter(sampled.A, model.C, sampled.W, sampled.V);
+    // Everything the sampled filter sees derives from the continuous inputs
+    // accepted above and the period, so what it rejects is the period.
+    const auto sampled_step = [](const std::string&) { return std::string("estimator.sampled"); };
+    const st::SampledNoiseModel sampled = QualifiedCall(sampled_step, [&] {
+      return st::SampleNoiseModel(model.A, model.W, model.V, e.sample_period_s());
     });
-    if (!s.ok()) return s;
+    const st::DiscreteKalmanFilterSolution dk = QualifiedCall(sampled_step, [&] {
+      return st::SteadyStateDiscreteKalmanFilter(sampled.A, model.C, sampled.W, sampled.V);
+    });
     FromEigen(sampled.A, d->mutable_state_matrix());
     FromEigen(sampled.W, d->mutable_process_noise_covariance());
     FromEigen(sampled.V, d->mutable_sensor_noise_covariance());
@@ -350,12 +254,12 @@ Status Compute(const AnalyzeStrategiesRequest& r, AnalyzeStrategiesResponse* out
       st::ThreeLinkModel body;
       body.A_m = ToEigen(r.body_model().state_matrix());
       body.B_m = ToEigen(r.body_model().input_matrix());
-      Status s = OnField("body_model", [&] {
+      // "model.*" of the torques is the body model ("body.model.A_m").
+      QualifiedCall(PrefixedOr("body", {"model.A_m", "model.B_m"}, "body"), [&] {
         FromEigen(st::JointTorqueFeedback(body, space, g.K_r), out->mutable_torque_feedback());
         SetJointTorques(st::JointTorqueTrajectory(body, space, g.K_r, resp.states),
                         ro.time_step, out->mutable_joint_torques());
       });
-      if (!s.ok()) return s;
     }
   }
   if (r.include_delay_margin()) {
@@ -382,6 +286,39 @@ Status Compute(const AnalyzeStrategiesRequest&, AnalyzeStrategiesResponse*, cons
 constexpr bool kAvailable = false;
 #endif
 
+// ComputeStrategyGains, SimulateResponse and PeakComAcceleration name
+// their scalars and options; the torques ("body.*"), the filter
+// ("estimator.*", "estimator.augmented.*", "estimator.sensor_dynamics.*")
+// and the sampled filter ("estimator.sampled") are qualified in Compute,
+// where arguments the adapter derived name their request block.
+ArgumentMap StrategyArguments() {
+  return ArgumentMap{
+      {"mu", "mu"},
+      {"sigma", "sigma"},
+      {"options.objective.phi", "phi_rad"},
+      {"theta0", "initial_angles_rad"},
+      {"x0", "initial_angles_rad"},
+      {"options.duration", "duration_s"},
+      {"options.time_step", "sample_period_s"},
+      {"body", "body_model"},
+      {"body.model.A_m", "body_model.state_matrix"},
+      {"body.model.B_m", "body_model.input_matrix"},
+      {"estimator", "estimator"},
+      {"estimator.model.C", "estimator.output_matrix"},
+      {"estimator.model.D", "estimator.feedthrough_matrix"},
+      {"estimator.model.W", "estimator.process_noise_psd"},
+      {"estimator.model.V", "estimator.sensor_noise_psd"},
+      {"estimator.augmented.model.W", "estimator.process_noise_psd"},
+      {"estimator.augmented.model.V", "estimator.sensor_noise_psd"},
+      {"estimator.sensor_dynamics", "estimator.sensor_dynamics"},
+      {"estimator.sensor_dynamics.A_s", "estimator.sensor_dynamics.state_matrix"},
+      {"estimator.sensor_dynamics.B_s", "estimator.sensor_dynamics.input_matrix"},
+      {"estimator.sensor_dynamics.C_s", "estimator.sensor_dynamics.output_matrix"},
+      {"estimator.sensor_dynamics.D_s", "estimator.sensor_dynamics.feedthrough_matrix"},
+      {"estimator.sampled", "estimator.sample_period_s"},
+  };
+}
+
 }  // namespace
 
 std::vector<MethodSpec> StrategyMethods() {
@@ -389,6 +326,7 @@ std::vector<MethodSpec> StrategyMethods() {
   out.push_back(MakeMethod<AnalyzeStrategiesRequest, AnalyzeStrategiesResponse>(
       "AnalyzeStrategies", "/v1:analyzeStrategies", "core/strategy", kAvailable, "mu",
       &Normalize, &Compute));
+  out.back().arguments = StrategyArguments();
   for (auto& m : StrategyFitMethods()) out.push_back(std::move(m));
   return out;
 }

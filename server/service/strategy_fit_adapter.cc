@@ -1,7 +1,9 @@
 // FitStrategyObjectives -> core/strategy (Kuo 1995, Sec. IV-E, Fig. 6): the
 // objective parameters (mu, sigma) of eq. (16) fitted by Ceres to one
 // measured ankle-hip recovery from a released posture x_r(0) = [theta_0, 0],
-// and the gain K_r (eq. 17) at the fit.
+// and the gain K_r (eq. 17) at the fit. Normalize checks proto shapes,
+// limits and fills defaults; theta_0, phi and the fit options are the
+// core's checks, mapped by FitArguments().
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -73,19 +75,10 @@ Status Normalize(FitStrategyObjectivesRequest* r, const ServiceLimits& limits) {
   }
   if (r->initial_angles_rad_size() != 2) {
     v.Add("initial_angles_rad", "must be empty (first sample) or [ankle, hip]");
-  } else if (!std::isfinite(r->initial_angles_rad(0)) || !std::isfinite(r->initial_angles_rad(1))) {
-    v.Add("initial_angles_rad", "must be finite");
-  } else if (r->initial_angles_rad(0) == 0 && r->initial_angles_rad(1) == 0) {
-    v.Add("initial_angles_rad", "must not be [0, 0] (no recovery to fit; default: the first sample)");
   }
-  CheckFinite(r->phi_rad(), "phi_rad", &v);
   auto* fit = r->mutable_fit();
-  if (fit->initial_mu() == 0) fit->set_initial_mu(kDefaultMu);
-  if (!std::isfinite(fit->initial_mu()) || fit->initial_mu() <= 0 || fit->initial_mu() >= 1) {
-    v.Add("fit.initial_mu", "must be in (0, 1)");
-  }
+  if (fit->initial_mu() == 0) fit->set_initial_mu(kDefaultMu);  // 0 = default
   if (fit->initial_sigma() == 0) fit->set_initial_sigma(kDefaultSigma);
-  CheckPositive(fit->initial_sigma(), "fit.initial_sigma", &v);
   if (fit->max_iterations() == 0) fit->set_max_iterations(kDefaultIterations);
   if (fit->max_iterations() > kMaxIterations) {
     v.Add("fit.max_iterations", "must be <= " + std::to_string(kMaxIterations));
@@ -140,6 +133,22 @@ Status Compute(const FitStrategyObjectivesRequest&, FitStrategyObjectivesRespons
 constexpr bool kAvailable = false;
 #endif
 
+// FitObjectiveParameters names its options ("options.initial_mu", ...,
+// "options.gains.objective.phi") and the series; ComputeStrategyGains at the
+// fit names its own options ("options.objective.phi").
+ArgumentMap FitArguments() {
+  return ArgumentMap{
+      {"options.initial_mu", "fit.initial_mu"},
+      {"options.initial_sigma", "fit.initial_sigma"},
+      {"options.max_iterations", "fit.max_iterations"},
+      {"options.gains.objective.phi", "phi_rad"},
+      {"options.objective.phi", "phi_rad"},
+      {"theta0", "initial_angles_rad"},
+      {"angles", "recording.trials[0].data"},
+      {"time", "recording.sample_period_s"},
+  };
+}
+
 }  // namespace
 
 std::vector<MethodSpec> StrategyFitMethods() {
@@ -147,6 +156,7 @@ std::vector<MethodSpec> StrategyFitMethods() {
   out.push_back(MakeMethod<FitStrategyObjectivesRequest, FitStrategyObjectivesResponse>(
       "FitStrategyObjectives", "/v1:fitStrategyObjectives", "core/strategy", kAvailable,
       "recording", &Normalize, &Compute));
+  out.back().arguments = FitArguments();
   return out;
 }
 

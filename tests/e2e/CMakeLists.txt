@@ -38,6 +38,7 @@ bid_add_gtest(server_e2e_test
     methods_e2e_test.cc
     recovery_strategy_e2e_test.cc
     strategy_e2e_test.cc
+    core_errors_e2e_test.cc
     ${health_srcs}
     ${reflection_dir}/reflection.pb.h
   # bid_recovery / bid_strategy directly: the tests simulate recoveries and
