@@ -3,22 +3,21 @@
 // limits, enum values, option combinations) and fills defaults; every
 // numerical precondition (H invertible, trials long enough, ...) is the
 // core's, reported on the request field through IdentificationArguments().
+#include <algorithm>
+#include <iterator>
+
 #include "balance/v1/identification.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
 #include "server/service/control_adapter.h"
 
-#if BID_HAVE_IDENTIFICATION
 #include "core/identification/estimators.h"
 #include "core/identification/floquet.h"
 #include "core/identification/mvar.h"
-#endif
-#if BID_HAVE_CONTROL
 #include "core/control/controller_gain.h"
 #include "core/control/dip_model.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -28,6 +27,11 @@ using balance::v1::IdentifySystemResponse;
 
 constexpr uint32_t kDefaultLags = 10;  // the paper's m = 10
 constexpr uint32_t kMaxLags = 200;
+
+// The estimators Compute implements (GetCapabilities lists these).
+constexpr balance::v1::Estimator kEstimators[] = {
+    balance::v1::ESTIMATOR_CR, balance::v1::ESTIMATOR_CR_SINGLE_LAG,
+    balance::v1::ESTIMATOR_OLS, balance::v1::ESTIMATOR_MVAR};
 
 bool IsIdentity(const balance::v1::Matrix& m) {
   if (m.rows() != m.cols()) return false;
@@ -44,8 +48,9 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
   if (r->estimator() == balance::v1::ESTIMATOR_UNSPECIFIED) {
     r->set_estimator(balance::v1::ESTIMATOR_CR);
   }
-  if (!balance::v1::Estimator_IsValid(r->estimator())) {
-    v.Add("estimator", "unknown enum value");
+  if (std::find(std::begin(kEstimators), std::end(kEstimators), r->estimator()) ==
+      std::end(kEstimators)) {
+    v.Add("estimator", "unknown enum value or not offered by this server");
     return v.ToStatus();
   }
   switch (r->estimator()) {
@@ -100,7 +105,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     }
   }
   if (r->has_plant()) {
-#if BID_HAVE_CONTROL
     if (nz != 4) v.Add("recording.channel_count", "must be 4 ([q1, q2, dq1, dq2]) when plant is set");
     if (r->estimator() == balance::v1::ESTIMATOR_MVAR) {
       v.Add("plant", "controller gains need a first-order estimator (CR or OLS), not MVAR");
@@ -111,11 +115,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
     } else if (r->plant().discretization() == balance::v1::DISCRETIZATION_UNSPECIFIED) {
       r->mutable_plant()->set_discretization(balance::v1::DISCRETIZATION_SEMI_IMPLICIT_EULER);
     }
-#else
-    return Status(Code::kUnimplemented,
-                  "plant: controller gains (eq. 13) need core/control, not in this build",
-                  {FieldViolation{"plant", "controller gains not available"}});
-#endif
   }
   if (r->poincare_sections() && r->estimator() != balance::v1::ESTIMATOR_CR) {
     v.Add("poincare_sections", "the Floquet multiplier (App. 5) uses ESTIMATOR_CR");
@@ -126,7 +125,6 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_IDENTIFICATION
 namespace id = balance::identification;
 
 void FillDiagnostics(const id::EstimateDiagnostics& diag, IdentifySystemResponse* out) {
@@ -146,7 +144,6 @@ void FillDiagnostics(const id::EstimateDiagnostics& diag, IdentifySystemResponse
   }
 }
 
-#if BID_HAVE_CONTROL
 // eq. (13) on the continuous closed loop d2c(A) (App. 4), and its jackknife
 // standard errors.
 Status ComputeGains(const IdentifySystemRequest& r, const id::Estimate& e,
@@ -177,7 +174,6 @@ Status ComputeGains(const IdentifySystemRequest& r, const id::Estimate& e,
   }
   return Status::Ok();
 }
-#endif
 
 Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
                const CallContext& ctx) {
@@ -246,24 +242,14 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
     FromEigen(e.standard_errors, out->mutable_closed_loop_standard_error());
   }
   FillDiagnostics(e.diagnostics, out);
-#if BID_HAVE_CONTROL
   if (r.has_plant()) {
     // The gain step's core arguments (mass_kg, A_d, A_cl_hat, replicates)
     // are qualified "plant.*" so they cannot clash with the estimator's.
     return QualifiedCall(Prefixed("plant"),
                          [&] { return ComputeGains(r, e, out, ctx); });
   }
-#endif
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const IdentifySystemRequest&, IdentifySystemResponse*,
-               const CallContext&) {
-  return Status(Code::kUnimplemented, "core/identification not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 // Core argument -> request field. EstimateCr/CrAtLag/Ols/Mvar and the
 // Floquet map name the trial set and the options; the gain step is
@@ -293,13 +279,14 @@ ArgumentMap IdentificationArguments() {
 
 }  // namespace
 
-std::vector<MethodSpec> IdentificationMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<IdentifySystemRequest, IdentifySystemResponse>(
-      "IdentifySystem", "/v1:identifySystem", "core/identification",
-      kAvailable, "recording", &Normalize, &Compute));
-  out.back().arguments = IdentificationArguments();
-  return out;
+MethodSpec IdentifySystemMethod() {
+  MethodSpec m = MakeMethod<IdentifySystemRequest, IdentifySystemResponse>(
+      "IdentifySystem", "core/identification", "recording", &Normalize, &Compute);
+  m.arguments = IdentificationArguments();
+  m.describe = [](balance::v1::Capabilities* caps) {
+    for (balance::v1::Estimator e : kEstimators) caps->add_estimators(e);
+  };
+  return m;
 }
 
 }  // namespace balance::server

@@ -8,16 +8,14 @@
 
 #include "balance/v1/delay.pb.h"
 #include "core/common/check.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_RECOVERY
 #include "core/recovery/pendulum_model.h"
 #include "core/recovery/recovery_fit.h"
 #include "core/recovery/subject_summary.h"
 #include "core/recovery/tilt_angle.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -110,7 +108,6 @@ Status Normalize(FitDelayedPdRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_RECOVERY
 namespace rc = balance::recovery;
 
 void Stats(const rc::DirectionalStats& s, balance::v1::Statistics* out) {
@@ -248,13 +245,6 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
   if (s.pa_vs_ap_d) sum->set_pa_ap_p_value_d(s.pa_vs_ap_d->p_value);
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const FitDelayedPdRequest&, FitDelayedPdResponse*, const CallContext&) {
-  return Status(Code::kUnimplemented, "core/recovery not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 // ComputeInvertedPendulum names body.*; FitRecovery's per-trial arguments
 // are qualified in Compute as "trials[i].<field>"; its window options
@@ -271,13 +261,12 @@ ArgumentMap RecoveryArguments() {
 
 }  // namespace
 
-std::vector<MethodSpec> RecoveryMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<FitDelayedPdRequest, FitDelayedPdResponse>(
-      "FitDelayedPd", "/v1:fitDelayedPd", "core/recovery + core/delay", kAvailable,
-      "trials", &Normalize, &Compute));
-  out.back().arguments = RecoveryArguments();
-  return out;
+MethodSpec FitDelayedPdMethod() {
+  MethodSpec m = MakeMethod<FitDelayedPdRequest, FitDelayedPdResponse>(
+      "FitDelayedPd", "core/recovery + core/delay",
+      "trials", &Normalize, &Compute);
+  m.arguments = RecoveryArguments();
+  return m;
 }
 
 }  // namespace balance::server

@@ -8,11 +8,10 @@
 #include <cmath>
 
 #include "balance/v1/strategy.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/qualified_call.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_STRATEGY
 #include "core/common/check.h"
 #include "core/strategy/delay_margin.h"
 #include "core/strategy/estimator.h"
@@ -21,7 +20,6 @@
 #include "core/strategy/objectives.h"
 #include "core/strategy/response.h"
 #include "core/strategy/strategy_space.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -133,7 +131,6 @@ Status Normalize(AnalyzeStrategiesRequest* r, const ServiceLimits&) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_STRATEGY
 namespace st = balance::strategy;
 
 void SetJointTorques(const Eigen::MatrixXd& torques, double dt, balance::v1::Recording* rec) {
@@ -278,13 +275,6 @@ Status Compute(const AnalyzeStrategiesRequest& r, AnalyzeStrategiesResponse* out
   if (r.has_estimator()) return ComputeEstimator(r.estimator(), space, out->mutable_estimator());
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const AnalyzeStrategiesRequest&, AnalyzeStrategiesResponse*, const CallContext&) {
-  return Status(Code::kUnimplemented, "core/strategy not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 // ComputeStrategyGains, SimulateResponse and PeakComAcceleration name
 // their scalars and options; the torques ("body.*"), the filter
@@ -321,14 +311,12 @@ ArgumentMap StrategyArguments() {
 
 }  // namespace
 
-std::vector<MethodSpec> StrategyMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<AnalyzeStrategiesRequest, AnalyzeStrategiesResponse>(
-      "AnalyzeStrategies", "/v1:analyzeStrategies", "core/strategy", kAvailable, "mu",
-      &Normalize, &Compute));
-  out.back().arguments = StrategyArguments();
-  for (auto& m : StrategyFitMethods()) out.push_back(std::move(m));
-  return out;
+MethodSpec AnalyzeStrategiesMethod() {
+  MethodSpec m = MakeMethod<AnalyzeStrategiesRequest, AnalyzeStrategiesResponse>(
+      "AnalyzeStrategies", "core/strategy", "mu",
+      &Normalize, &Compute);
+  m.arguments = StrategyArguments();
+  return m;
 }
 
 }  // namespace balance::server

@@ -9,14 +9,12 @@
 #include <string>
 
 #include "balance/v1/strategy.pb.h"
-#include "server/service/adapters.h"
+#include "server/service/method.h"
 #include "server/service/validation.h"
 
-#if BID_HAVE_STRATEGY
 #include "core/strategy/fit.h"
 #include "core/strategy/gains.h"
 #include "core/strategy/strategy_space.h"
-#endif
 
 namespace balance::server {
 namespace {
@@ -86,7 +84,6 @@ Status Normalize(FitStrategyObjectivesRequest* r, const ServiceLimits& limits) {
   return v.ToStatus();
 }
 
-#if BID_HAVE_STRATEGY
 namespace st = balance::strategy;
 
 Status Compute(const FitStrategyObjectivesRequest& r, FitStrategyObjectivesResponse* out,
@@ -124,14 +121,6 @@ Status Compute(const FitStrategyObjectivesRequest& r, FitStrategyObjectivesRespo
   }
   return Status::Ok();
 }
-constexpr bool kAvailable = true;
-#else
-Status Compute(const FitStrategyObjectivesRequest&, FitStrategyObjectivesResponse*,
-               const CallContext&) {
-  return Status(Code::kUnimplemented, "core/strategy not in this build");
-}
-constexpr bool kAvailable = false;
-#endif
 
 // FitObjectiveParameters names its options ("options.initial_mu", ...,
 // "options.gains.objective.phi") and the series; ComputeStrategyGains at the
@@ -151,13 +140,12 @@ ArgumentMap FitArguments() {
 
 }  // namespace
 
-std::vector<MethodSpec> StrategyFitMethods() {
-  std::vector<MethodSpec> out;
-  out.push_back(MakeMethod<FitStrategyObjectivesRequest, FitStrategyObjectivesResponse>(
-      "FitStrategyObjectives", "/v1:fitStrategyObjectives", "core/strategy", kAvailable,
-      "recording", &Normalize, &Compute));
-  out.back().arguments = FitArguments();
-  return out;
+MethodSpec FitStrategyObjectivesMethod() {
+  MethodSpec m = MakeMethod<FitStrategyObjectivesRequest, FitStrategyObjectivesResponse>(
+      "FitStrategyObjectives", "core/strategy",
+      "recording", &Normalize, &Compute);
+  m.arguments = FitArguments();
+  return m;
 }
 
 }  // namespace balance::server

@@ -64,7 +64,6 @@ balance::v1::IdentifySystemRequest Identify(const Eigen::MatrixXd& A) {
 }
 
 TEST_F(CoreErrorsE2e, IdentifySystemIllConditionedHNamesTheMeasurementMatrix) {
-  if (!Available("IdentifySystem")) GTEST_SKIP() << "core/identification not in this build";
   // H = R diag(1, 1e-13) R': no zero pivot for an LU factorization, but its
   // condition number 1e13 exceeds the core's bound sigma_min / sigma_max >
   // 1e-12 (the rotation keeps the small singular value off the diagonal).
@@ -82,7 +81,6 @@ TEST_F(CoreErrorsE2e, IdentifySystemIllConditionedHNamesTheMeasurementMatrix) {
 }
 
 TEST_F(CoreErrorsE2e, IdentifySystemShortTrialAndBodyNameTheirFields) {
-  if (!Available("IdentifySystem")) GTEST_SKIP() << "core/identification not in this build";
   auto r = Identify(0.5 * Eigen::Matrix2d::Identity());
   r.set_max_lag(150);  // CR(150) needs N_i >= m + 2 = 152 samples
   r.mutable_recording()->mutable_trials(1)->mutable_data()->Truncate(2 * 100);
@@ -98,7 +96,6 @@ TEST_F(CoreErrorsE2e, IdentifySystemShortTrialAndBodyNameTheirFields) {
 }
 
 TEST_F(CoreErrorsE2e, DesignLqrNamesTheMatrixTheRiccatiEquationRejects) {
-  if (!Available("DesignLqr")) GTEST_SKIP() << "core/control not in this build";
   // x1' = x1 is unstable and B = [0; 1] cannot reach it.
   balance::v1::DesignLqrRequest r;
   *r.mutable_state_matrix() = Msg(Eigen::Vector2d(1.0, -1.0).asDiagonal().toDenseMatrix());
@@ -123,7 +120,6 @@ TEST_F(CoreErrorsE2e, DesignLqrNamesTheMatrixTheRiccatiEquationRejects) {
 }
 
 TEST_F(CoreErrorsE2e, SimulateTrialsNamesTheModelField) {
-  if (!Available("SimulateTrials")) GTEST_SKIP() << "core/control not in this build";
   balance::v1::SimulateTrialsRequest r;
   r.set_trial_count(2);
   r.set_samples_per_trial(100);
@@ -145,7 +141,6 @@ TEST_F(CoreErrorsE2e, SimulateTrialsNamesTheModelField) {
 }
 
 TEST_F(CoreErrorsE2e, AnalyzeDelayStabilityNamesThePlantAndThePoint) {
-  if (!Available("AnalyzeDelayStability")) GTEST_SKIP() << "core/delay not in this build";
   balance::v1::AnalyzeDelayStabilityRequest r;
   r.set_a_per_s2(1.0);
   r.set_tau_s(2.0);  // a tau^2 = 4 >= 2 (Zelei et al. 2021)
@@ -187,7 +182,6 @@ balance::v1::FitDelayedPdRequest Recovery() {
 }
 
 TEST_F(CoreErrorsE2e, FitDelayedPdNamesTheTrialTheBodyAndTheWindow) {
-  if (!Available("FitDelayedPd")) GTEST_SKIP() << "core/recovery not in this build";
   auto nan_tilt = Recovery();
   nan_tilt.mutable_trials(0)->set_tilt_rad(300, std::numeric_limits<double>::quiet_NaN());
   ExpectCoreError(&Stub::FitDelayedPd, "/v1:fitDelayedPd", nan_tilt, "trials[0].tilt_rad",
@@ -206,7 +200,6 @@ TEST_F(CoreErrorsE2e, FitDelayedPdNamesTheTrialTheBodyAndTheWindow) {
 }
 
 TEST_F(CoreErrorsE2e, AnalyzeStrategiesNamesWeightsEstimatorAndBody) {
-  if (!Available("AnalyzeStrategies")) GTEST_SKIP() << "core/strategy not in this build";
   const auto base = KuoFigure78Request(0.99, 1.0, 2.0);
   auto mu = base;
   mu.set_mu(1.0);
@@ -251,7 +244,6 @@ TEST_F(CoreErrorsE2e, AnalyzeStrategiesNamesWeightsEstimatorAndBody) {
 }
 
 TEST_F(CoreErrorsE2e, FitStrategyObjectivesNamesTheStartAndTheOptions) {
-  if (!Available("FitStrategyObjectives")) GTEST_SKIP() << "core/strategy not in this build";
   balance::v1::FitStrategyObjectivesRequest r;
   auto* rec = r.mutable_recording();
   rec->set_channel_count(2);
