@@ -219,7 +219,7 @@ TEST_F(CoreErrorsE2e, AnalyzeStrategiesNamesWeightsEstimatorAndBody) {
   ExpectCoreError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", est,
                   "estimator.process_noise_psd", "must be symmetric");
 
-  W(2, 3) = 0.1;
+  W(3, 2) = 0.1;  // symmetric again
   *e->mutable_process_noise_psd() = Msg(W);
   C << 0, 0, 1, 0, 0, 0, 0, 1;  // rates only: the angles are unobservable
   *e->mutable_output_matrix() = Msg(C);
