@@ -20,6 +20,7 @@ add_library(bid_server_service STATIC
   service/service_methods.cc
   service/lookup_result.cc
   service/identification_adapter.cc
+  service/identification_iterative.cc
   service/control_adapter.cc
   service/delay_adapter.cc
   service/recovery_adapter.cc

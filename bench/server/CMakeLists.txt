@@ -9,3 +9,7 @@ add_executable(bench_json_decode json_decode_bench.cc)
 target_link_libraries(bench_json_decode PRIVATE bid_server_transport benchmark::benchmark)
 add_executable(bench_server_latency server_latency_bench.cc)
 target_link_libraries(bench_server_latency PRIVATE bid_server_app)
+# bench_assess_latency  AssessBalance (two IMUs, 5 x 9000) over gRPC, cache on
+#                     and missing, against IdentifySystem of the derived states.
+add_executable(bench_assess_latency assess_latency_bench.cc)
+target_link_libraries(bench_assess_latency PRIVATE bid_server_app bid_imu bid_control)

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "balance/v1/identification.pb.h"
+#include "server/service/identification_iterative.h"
 #include "server/service/method.h"
 #include "server/service/qualified_call.h"
 #include "server/service/validation.h"
@@ -31,7 +32,12 @@ constexpr uint32_t kMaxLags = 200;
 // The estimators Compute implements (GetCapabilities lists these).
 constexpr balance::v1::Estimator kEstimators[] = {
     balance::v1::ESTIMATOR_CR, balance::v1::ESTIMATOR_CR_SINGLE_LAG,
-    balance::v1::ESTIMATOR_OLS, balance::v1::ESTIMATOR_MVAR};
+    balance::v1::ESTIMATOR_OLS, balance::v1::ESTIMATOR_MVAR,
+    balance::v1::ESTIMATOR_ML,  balance::v1::ESTIMATOR_GMM};
+
+bool IsIterative(balance::v1::Estimator e) {
+  return e == balance::v1::ESTIMATOR_ML || e == balance::v1::ESTIMATOR_GMM;
+}
 
 bool IsIdentity(const balance::v1::Matrix& m) {
   if (m.rows() != m.cols()) return false;
@@ -77,6 +83,13 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
       }
       if (r->jackknife()) v.Add("jackknife", "not offered for ESTIMATOR_MVAR");
       break;
+    case balance::v1::ESTIMATOR_ML:
+    case balance::v1::ESTIMATOR_GMM:
+      // max_lag: the lags of the CR start (ML) or the lag equations (GMM).
+      if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
+      if (r->auto_lag()) v.Add("auto_lag", "only applies to ESTIMATOR_CR");
+      if (r->poincare_sections()) v.Add("poincare_sections", "uses ESTIMATOR_CR");
+      break;
     default:
       break;
   }
@@ -94,6 +107,10 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
   // H is n_z x n_z here because an identity H is normalized away (it must
   // be the identity of the recording's channels); its invertibility
   // (sigma_min / sigma_max) is the core's check (options.H).
+  if (r->has_measurement_matrix() && IsIterative(r->estimator()) &&
+      !IsIdentity(r->measurement_matrix())) {
+    v.Add("measurement_matrix", "ESTIMATOR_ML and ESTIMATOR_GMM need the states themselves (H = I)");
+  }
   if (r->has_measurement_matrix()) {
     if (CheckMatrix(r->measurement_matrix(), "measurement_matrix", nz, nz,
                     false, &v)) {
@@ -234,6 +251,18 @@ Status Compute(const IdentifySystemRequest& r, IdentifySystemResponse* out,
     case balance::v1::ESTIMATOR_OLS:
       e = QualifiedCall(whole_set, [&] { return id::EstimateOls(data, options); });
       break;
+    case balance::v1::ESTIMATOR_ML:
+    case balance::v1::ESTIMATOR_GMM: {
+      IterativeFit fit = QualifiedCall(whole_set, [&] { return FitIterative(r, data, out); });
+      FromEigen(fit.A, out->mutable_closed_loop());
+      if (r.jackknife() && fit.standard_errors.size() > 0) {
+        FromEigen(fit.standard_errors, out->mutable_closed_loop_standard_error());
+      }
+      if (!r.has_plant()) return Status::Ok();
+      e.A = std::move(fit.A);
+      e.jackknife_replicates = std::move(fit.replicates);
+      return QualifiedCall(Prefixed("plant"), [&] { return ComputeGains(r, e, out, ctx); });
+    }
     default:
       return Status(Code::kUnimplemented, "estimator not available");
   }
@@ -265,6 +294,9 @@ ArgumentMap IdentificationArguments() {
       {"options.max_automatic_m", "max_lag"},
       {"options.order", "max_lag"},
       {"options.max_order", "max_lag"},
+      {"options.start_lags", "max_lag"},
+      {"options.lags", "max_lag"},
+      {"options.structure", "recording.channel_count"},
       {"k", "max_lag"},
       {"lags", "max_lag"},
       {"plant.mass_kg", "plant.double_pendulum.body_mass_kg"},

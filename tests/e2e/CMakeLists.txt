@@ -37,6 +37,7 @@ bid_add_gtest(server_e2e_test
     json_codec_test.cc
     service_table_e2e_test.cc
     assess_e2e_test.cc
+    iterative_e2e_test.cc
     methods_e2e_test.cc
     recovery_strategy_e2e_test.cc
     strategy_e2e_test.cc

@@ -1,0 +1,166 @@
+// AssessBalance latency on the default path (cache on, every call a miss):
+// one two-sensor IMU recording of 5 trials x 9000 samples (the double
+// inverted pendulum of Lee, Zhang & Hogan 2021, case 1, seen by a shank and
+// a trunk IMU) over gRPC, against an in-process server on loopback. Same-run
+// baseline: IdentifySystem (CR(10) + gains) of the states the assessment
+// derived, also a cache miss. Each call changes one sample by 1e-12 so its
+// cache key is new. Prints p50/p90 in ms, the CPU model and the lag-product
+// kernel the identification used.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "balance/v1/balance.grpc.pb.h"
+#include "core/control/dip_simulator.h"
+#include "core/control/lee_paper_case.h"
+#include "core/identification/lag_products.h"
+#include "core/imu/synthetic_imu.h"
+#include "server/app/server_app.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+double Report(const char* name, int n, const std::function<bool(int)>& call) {
+  for (int i = 0; i < 2; ++i) call(-1 - i);  // warm up
+  std::vector<double> ms;
+  for (int i = 0; i < n; ++i) {
+    const auto t0 = Clock::now();
+    if (!call(i)) {
+      std::printf("%-52s FAILED\n", name);
+      return 0;
+    }
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  const double p50 = ms[ms.size() / 2];
+  std::printf("%-52s p50 %8.2f ms  p90 %8.2f ms  (n=%d)\n", name, p50,
+              ms[std::min(ms.size() - 1, ms.size() * 9 / 10)], n);
+  return p50;
+}
+
+void AddSensor(const balance::imu::ImuSensorRecording& s, balance::v1::SensorPlacement placement,
+               balance::v1::ImuSensor* out) {
+  out->set_placement(placement);
+  out->set_height_above_joint_m(0.3);
+  out->set_acceleration_unit(balance::v1::ACCELERATION_UNIT_METERS_PER_SECOND_SQUARED);
+  out->set_angular_rate_unit(balance::v1::ANGULAR_RATE_UNIT_RADIANS_PER_SECOND);
+  for (Eigen::Index t = 0; t < s.acceleration.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) out->add_acceleration(s.acceleration(t, k));
+    for (int k = 0; k < 3; ++k) out->add_angular_rate(s.angular_rate(t, k));
+  }
+}
+
+balance::v1::AssessBalanceRequest TwoImuRecording() {
+  namespace imu = balance::imu;
+  const auto paper = balance::control::MakeLeePaperCase(1, 0.01);
+  balance::control::DipSimulationOptions o;
+  o.measurement_noise_sd = 0.0;
+  o.initial_condition = balance::control::InitialCondition::kStationary;
+  const auto truth = balance::control::SimulateDip(paper.parameters, paper.lqr.K, o);
+  balance::v1::AssessBalanceRequest r;
+  auto* rec = r.mutable_imu();
+  rec->set_sample_period_s(o.dt);
+  rec->set_hip_height_m(paper.parameters.l1);
+  rec->mutable_still_window()->set_allow_not_still(true);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    auto* trial = rec->add_trials();
+    for (int segment = 0; segment < 2; ++segment) {
+      imu::SyntheticSensorSpec s;
+      s.placement = segment == 0 ? imu::SensorPlacement::kShank : imu::SensorPlacement::kTrunk;
+      s.segment = segment;
+      s.height_on_segment = 0.3;
+      s.mounting_pitch_rad = 15.0 * std::numbers::pi / 180.0;
+      s.acceleration_noise_sd = 0.02;
+      s.angular_rate_noise_sd = 0.005;
+      s.angular_rate_bias = Eigen::Vector3d::Constant(0.01);
+      s.seed = 10 * i + segment + 1;
+      AddSensor(imu::SynthesizeImu(truth[i], o.dt, imu::PendulumKind::kDouble, s),
+                segment == 0 ? balance::v1::SENSOR_PLACEMENT_SHANK
+                             : balance::v1::SENSOR_PLACEMENT_TRUNK,
+                trial->add_sensors());
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 20;
+  const auto dir = std::filesystem::temp_directory_path() / "balance-bench-assess";
+  std::filesystem::remove_all(dir);
+  balance::server::ServerConfig config;
+  config.rest_addr = "127.0.0.1:0";
+  config.grpc_addr = "127.0.0.1:0";
+  config.cache_path = (dir / "cache.sqlite").string();
+  config.access_log = false;
+  balance::server::ServerApp app(config);
+  std::string error;
+  if (!app.Start(&error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  std::printf("cpu: %s; lag-product kernel: %s\n", CpuModel().c_str(),
+              balance::identification::LagProductIsaName(
+                  balance::identification::LagProductActiveIsa()));
+  balance::v1::AssessBalanceRequest assess = TwoImuRecording();
+  std::printf("request: 5 trials x 9000 samples x 2 IMUs; %.2f MB protobuf\n",
+              assess.ByteSizeLong() / 1e6);
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(-1);
+  auto stub = balance::v1::BalanceService::NewStub(grpc::CreateCustomChannel(
+      "127.0.0.1:" + std::to_string(app.grpc_port()), grpc::InsecureChannelCredentials(), args));
+
+  // The derived states, for the baseline.
+  balance::v1::IdentifySystemRequest identify;
+  {
+    balance::v1::AssessBalanceRequest with_states = assess;
+    with_states.set_return_states(true);
+    grpc::ClientContext ctx;
+    balance::v1::AssessBalanceResponse out;
+    if (!stub->AssessBalance(&ctx, with_states, &out).ok()) return 1;
+    *identify.mutable_recording() = out.states();
+    identify.set_jackknife(true);
+    identify.mutable_plant();
+  }
+  auto* first_acc = assess.mutable_imu()->mutable_trials(0)->mutable_sensors(0)->mutable_acceleration();
+  const double acc0 = first_acc->Get(0);
+  const double p_assess = Report("gRPC AssessBalance, 2 IMUs, cache miss", n, [&](int i) {
+    first_acc->Set(0, acc0 + 1e-12 * (i + 3));
+    grpc::ClientContext ctx;
+    balance::v1::AssessBalanceResponse out;
+    return stub->AssessBalance(&ctx, assess, &out).ok() &&
+           out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
+  });
+  auto* first_state = identify.mutable_recording()->mutable_trials(0)->mutable_data();
+  const double x0 = first_state->Get(0);
+  const double p_identify =
+      Report("gRPC IdentifySystem of the derived states, cache miss", n, [&](int i) {
+        first_state->Set(0, x0 + 1e-15 * (i + 3));
+        grpc::ClientContext ctx;
+        balance::v1::IdentifySystemResponse out;
+        return stub->IdentifySystem(&ctx, identify, &out).ok() &&
+               out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
+      });
+  if (p_identify > 0) std::printf("ratio AssessBalance / IdentifySystem: %.1f\n", p_assess / p_identify);
+  app.Shutdown(std::chrono::milliseconds(500));
+  std::filesystem::remove_all(dir);
+  return 0;
+}

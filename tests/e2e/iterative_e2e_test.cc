@@ -1,0 +1,138 @@
+// IdentifySystem with ESTIMATOR_ML and ESTIMATOR_GMM over both transports:
+// the served estimate is the core's, and where sensor noise is as large as
+// the sway (Lee, Zhang & Hogan 2021, case 1, sigma_v = 0.005) the
+// maximum-likelihood gains beat CR(10)'s on the same recording.
+#include <numbers>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/control/controller_gain.h"
+#include "core/control/dip_simulator.h"
+#include "core/control/lee_paper_case.h"
+#include "core/identification/gmm_estimator.h"
+#include "core/identification/ml_estimator.h"
+#include "tests/e2e/both_transports_fixture.h"
+
+namespace balance::e2e {
+namespace {
+
+using balance::v1::IdentifySystemRequest;
+using balance::v1::IdentifySystemResponse;
+constexpr char kRoute[] = "/v1:identifySystem";
+
+struct NoisyDip {
+  control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
+  identification::TrialSet data;
+  IdentifySystemRequest request;
+};
+
+// 5 trials x 4000 samples of case 1 at sigma_e = 0.01, sigma_v = 0.005.
+const NoisyDip& Dip() {
+  static const NoisyDip d = [] {
+    NoisyDip n;
+    control::DipSimulationOptions o;
+    o.num_samples = 4000;
+    o.sensory_noise_sd = 0.01;
+    o.motor_noise_sd = 0.01;
+    o.measurement_noise_sd = 0.005;
+    o.initial_condition = control::InitialCondition::kStationary;
+    o.seed = 21;
+    n.data.sample_period = o.dt;
+    n.data.trials = control::SimulateDip(n.paper.parameters, n.paper.lqr.K, o);
+    auto* rec = n.request.mutable_recording();
+    rec->set_channel_count(4);
+    rec->set_sample_period_s(o.dt);
+    for (const Eigen::MatrixXd& x : n.data.trials) {
+      auto* data = rec->add_trials()->mutable_data();
+      for (Eigen::Index t = 0; t < x.rows(); ++t) {
+        for (int c = 0; c < 4; ++c) data->Add(x(t, c));
+      }
+    }
+    n.request.mutable_plant();  // Table 1, semi-implicit Euler
+    return n;
+  }();
+  return d;
+}
+
+Eigen::MatrixXd ToEigen(const balance::v1::Matrix& m) {
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (uint32_t i = 0; i < m.rows(); ++i) {
+    for (uint32_t j = 0; j < m.cols(); ++j) out(i, j) = m.data(i * m.cols() + j);
+  }
+  return out;
+}
+
+class IterativeE2e : public BothTransportsTest {};
+
+TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLarge) {
+  const NoisyDip& d = Dip();
+  IdentifySystemRequest ml = d.request;
+  ml.set_estimator(balance::v1::ESTIMATOR_ML);
+  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kRoute, ml);
+
+  // The same estimate as the core called directly with the service's
+  // options (structured model because a plant is given, CR(10) start).
+  identification::MlOptions o;
+  o.compute_standard_errors = false;
+  const identification::MlEstimate direct = identification::EstimateMl(d.data, o);
+  EXPECT_EQ((ToEigen(out.closed_loop()) - direct.A).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(out.iterative().iterations(), static_cast<uint32_t>(direct.summary.iterations));
+  EXPECT_TRUE(out.iterative().converged());
+  // The estimated sensor noise of the angle channels is the simulated 0.005
+  // (position channels are well determined: within 10 %).
+  ASSERT_EQ(out.iterative().measurement_noise_sd_size(), 4);
+  EXPECT_NEAR(out.iterative().measurement_noise_sd(0), 0.005, 0.0005);
+  EXPECT_NEAR(out.iterative().measurement_noise_sd(1), 0.005, 0.0005);
+
+  IdentifySystemRequest cr = d.request;
+  grpc::ClientContext ctx;
+  IdentifySystemResponse cr_out;
+  ASSERT_TRUE(stub_->IdentifySystem(&ctx, cr, &cr_out).ok());
+  const double e_ml =
+      control::RelativeSpectralError(d.paper.lqr.K, ToEigen(out.controller_gain()));
+  const double e_cr =
+      control::RelativeSpectralError(d.paper.lqr.K, ToEigen(cr_out.controller_gain()));
+  std::printf("e_K: ML %.4f, CR(10) %.4f\n", e_ml, e_cr);
+  EXPECT_LT(e_ml, e_cr);
+  EXPECT_LT(e_ml, 0.10);
+}
+
+TEST_F(IterativeE2e, GmmIsTheCoresEstimate) {
+  const NoisyDip& d = Dip();
+  IdentifySystemRequest gmm = d.request;
+  gmm.set_estimator(balance::v1::ESTIMATOR_GMM);
+  gmm.set_jackknife(true);
+  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kRoute, gmm);
+  identification::GmmOptions o;
+  const identification::GmmEstimate direct = identification::EstimateGmm(d.data, o);
+  EXPECT_EQ((ToEigen(out.closed_loop()) - direct.A).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(out.iterative().j_statistic(), direct.j_statistic);
+  EXPECT_EQ(out.closed_loop_standard_error().data_size(), 16);
+  EXPECT_EQ(out.controller_gain_standard_error().data_size(), 8);
+}
+
+TEST_F(IterativeE2e, OptionsTheIterativeEstimatorsDoNotTakeNameTheirField) {
+  IdentifySystemRequest r = Dip().request;
+  r.set_estimator(balance::v1::ESTIMATOR_ML);
+  r.set_auto_lag(true);
+  ExpectFieldError(&Stub::IdentifySystem, kRoute, r, "auto_lag");
+  r.set_auto_lag(false);
+  auto* h = r.mutable_measurement_matrix();
+  h->set_rows(4);
+  h->set_cols(4);
+  for (int i = 0; i < 16; ++i) h->add_data(i % 5 == 0 ? 2.0 : 0.0);
+  ExpectFieldError(&Stub::IdentifySystem, kRoute, r, "measurement_matrix");
+}
+
+TEST_F(IterativeE2e, CapabilitiesListTheNewEstimators) {
+  grpc::ClientContext ctx;
+  balance::v1::Capabilities caps;
+  ASSERT_TRUE(stub_->GetCapabilities(&ctx, {}, &caps).ok());
+  std::set<int> e(caps.estimators().begin(), caps.estimators().end());
+  EXPECT_TRUE(e.count(balance::v1::ESTIMATOR_ML));
+  EXPECT_TRUE(e.count(balance::v1::ESTIMATOR_GMM));
+}
+
+}  // namespace
+}  // namespace balance::e2e
