@@ -26,6 +26,11 @@ add_library(bid_clients STATIC
   transport/rest_client.cc
   transport/retrying_client.cc
   requests/identify_request.cc
+  report/assess_request.cc
+  report/assess_table.cc
+  report/imu_preview.cc
+  report/html_report.cc
+  report/svg_chart.cc
   cohort/journal.cc
   cohort/manifest.cc
   cohort/progress.cc
@@ -42,3 +47,5 @@ target_link_libraries(bid_clients PUBLIC bid_proto gRPC::grpc++ CLI11::CLI11
 
 add_executable(balance-id cli/main.cc)
 target_link_libraries(balance-id PRIVATE bid_clients)
+# `balance-id imu` previews the IMU ingest locally: the one core/ dependency.
+target_link_libraries(bid_clients PUBLIC bid_imu)

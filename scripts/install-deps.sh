@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-grpcio python3-protobuf grpc-proto wrk curl
   python3-numpy libcli11-dev
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do

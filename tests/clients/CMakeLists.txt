@@ -30,3 +30,26 @@ if(TARGET balance-id-server)
     endif()
   endforeach()
 endif()
+
+# The report's SVG chart helper, and assess / imu / report end to end.
+bid_add_gtest(clients_report_unit_test
+  SOURCES svg_chart_test.cc
+  LIBS bid_clients
+  LABELS clients)
+if(TARGET balance-id-server)
+  foreach(suite assess report)
+    bid_add_gtest(clients_${suite}_test
+      SOURCES ${suite}_test.cc
+      LIBS nlohmann_json::nlohmann_json
+      LABELS "clients;e2e")
+    if(TARGET clients_${suite}_test)
+      target_include_directories(clients_${suite}_test PRIVATE ${PROJECT_SOURCE_DIR})
+      target_compile_definitions(clients_${suite}_test PRIVATE
+        BALANCE_ID_BIN="$<TARGET_FILE:balance-id>"
+        BALANCE_ID_SERVER_BIN="$<TARGET_FILE:balance-id-server>"
+        BID_SHARED_DATA="${bid_shared_data}"
+        PNG_INK_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/png_ink.py")
+      add_dependencies(clients_${suite}_test balance-id balance-id-server)
+    endif()
+  endforeach()
+endif()
