@@ -201,6 +201,7 @@ v1::AssessBalanceRequest AssessFlags::MakeRequest(const std::vector<std::string>
   if (files.empty()) throw InputError("give one recording file per trial");
   RecordingReadOptions read = recording_.Options();
   if (!read.columns.empty()) throw InputError("--columns: use --acc/--gyr (IMU) or --ap-ml (COP) instead");
+  const SampleRange range = samples_.empty() ? SampleRange{} : ParseSampleRange(samples_, "--samples");
   const Sniffed sniffed = SniffFile(files.front());
   std::string source = source_;
   if (source == "auto") {
@@ -209,7 +210,6 @@ v1::AssessBalanceRequest AssessFlags::MakeRequest(const std::vector<std::string>
     else if (sniffed == Sniffed::kCop) source = "cop";
     else throw InputError(files.front() + ": give --acc/--gyr (IMU) or --ap-ml (COP) columns");
   }
-  const SampleRange range = samples_.empty() ? SampleRange{} : ParseSampleRange(samples_, "--samples");
   // Reading stops at range.end, so a lost packet after the segment is not an error.
   if (range.end != 0 && (read.max_samples == 0 || read.max_samples > range.end)) read.max_samples = range.end;
 

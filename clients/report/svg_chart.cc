@@ -178,6 +178,13 @@ std::string RenderChart(const Chart& chart) {
       widest = std::max(widest, TextWidth(FormatTick(v, xt.decimals), kTickFont));
     }
     if (xt.step / scale < widest + 12.0) xt = FittingTicks(x0, x1, pw, true);
+    auto inside = [](Ticks* t, double lo, double hi) {
+      std::vector<double> kept;
+      for (double v : t->values) {
+        if (v >= lo - 1e-9 * t->step && v <= hi + 1e-9 * t->step) kept.push_back(v);
+      }
+      t->values = kept;
+    };
     inside(&xt, x0, x1);
     inside(&yt, y0, y1);
   }

@@ -94,7 +94,7 @@ TEST(RenderChartTest, LegendAboveThePlotAndLabelsApart) {
       ++legend;
       EXPECT_LT(y, top);
     }
-    if (y > bottom && label != c.x_label) x_tick_positions.push_back(x);
+    if (y > bottom + 8.0 && label != c.x_label) x_tick_positions.push_back(x);
   }
   EXPECT_EQ(legend, 2);
   // 0..60 s over ~540 px: ticks every 10 s; centred labels of <= 2 digits
