@@ -129,7 +129,7 @@ void AddSensorFlags(CLI::App& app, SensorFlags* s, const std::string& suffix, co
       ->check(CLI::IsMember({"m/s^2", "m/s2", "g"}))->group(group);
   app.add_option("--gyr" + suffix + "-unit", s->gyr_unit, "rad/s or deg/s, when the header has none")
       ->check(CLI::IsMember({"rad/s", "deg/s"}))->group(group);
-  app.add_option("--placement" + suffix, s->placement, "lower_back, pelvis, trunk, shank or thigh")
+  app.add_option("--placement" + suffix, s->placement, "lower_back (default for the first sensor), pelvis, trunk, shank or thigh")
       ->check(CLI::IsMember({"lower_back", "pelvis", "trunk", "shank", "thigh"}))->group(group);
   app.add_option("--up-axis" + suffix, s->up_axis, "sensor axis pointing up (+x..-z; default +x)")->group(group);
   app.add_option("--anterior-axis" + suffix, s->anterior_axis, "sensor axis pointing forward (default -z)")
