@@ -1,5 +1,6 @@
 #include "clients/report/assess_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -45,6 +46,14 @@ std::vector<std::string> AxisRow(const std::string& trial, const std::string& ax
 std::string FormatNumber(double value, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+  return buf;
+}
+
+std::string FormatWithError(double value, double standard_error) {
+  if (!(standard_error > 0) || !std::isfinite(standard_error)) return FormatNumber(value) + " \u00b1 " + FormatNumber(standard_error, 2);
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(standard_error))));
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.*f \u00b1 %.*f", decimals, value, decimals, standard_error);
   return buf;
 }
 
@@ -108,8 +117,8 @@ void PrintAssessTable(const v1::AssessBalanceResponse& r, std::ostream& out) {
       for (uint32_t i = 0; i < k.rows(); ++i) {
         std::vector<std::string> row = {i == 0 ? "ankle" : i == 1 ? "hip" : "u" + std::to_string(i + 1)};
         for (uint32_t j = 0; j < k.cols(); ++j) {
-          std::string cell = FormatNumber(k.data(i * k.cols() + j));
-          if (has_se) cell += " ± " + FormatNumber(se.data(i * k.cols() + j), 2);
+          const std::string cell = has_se ? FormatWithError(k.data(i * k.cols() + j), se.data(i * k.cols() + j))
+                                          : FormatNumber(k.data(i * k.cols() + j));
           row.push_back(cell);
         }
         g.push_back(row);

@@ -112,9 +112,8 @@ std::string IdentificationSection(const v1::AssessBalanceResponse& r) {
     for (uint32_t i = 0; i < k.rows(); ++i) {
       h += "<tr>" + Cell(i == 0 ? "ankle" : i == 1 ? "hip" : "u" + std::to_string(i + 1), false);
       for (uint32_t j = 0; j < k.cols(); ++j) {
-        std::string v = FormatNumber(k.data(i * k.cols() + j));
-        if (has_se) v += " \u00b1 " + FormatNumber(se.data(i * k.cols() + j), 2);
-        h += Cell(v);
+        h += Cell(has_se ? FormatWithError(k.data(i * k.cols() + j), se.data(i * k.cols() + j))
+                         : FormatNumber(k.data(i * k.cols() + j)));
       }
       h += "</tr>\n";
     }

@@ -53,3 +53,16 @@ if(TARGET balance-id-server)
     endif()
   endforeach()
 endif()
+if(TARGET balance-id-server AND TARGET bid_imu)
+  bid_add_gtest(clients_assess_dip_test
+    SOURCES assess_dip_test.cc
+    LIBS bid_imu nlohmann_json::nlohmann_json
+    LABELS "clients;e2e")
+  if(TARGET clients_assess_dip_test)
+    target_include_directories(clients_assess_dip_test PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(clients_assess_dip_test PRIVATE
+      BALANCE_ID_BIN="$<TARGET_FILE:balance-id>"
+      BALANCE_ID_SERVER_BIN="$<TARGET_FILE:balance-id-server>")
+    add_dependencies(clients_assess_dip_test balance-id balance-id-server)
+  endif()
+endif()
