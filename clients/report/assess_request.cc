@@ -83,9 +83,11 @@ std::string ResolveUnit(const TextRecording& recording, size_t first, const std:
     *factor = si.factor;
     return si.unit;
   }
-  if (!flag_unit.empty() && ToSi(flag_unit).unit != file_unit) {
-    throw InputError(flag + "-unit '" + flag_unit + "' contradicts the file's unit of column '" +
-                     recording.channel_names[first] + "'");
+  // The header's unit is already applied; a flag as well would be a second,
+  // possibly contradicting, statement of it.
+  if (!flag_unit.empty()) {
+    throw InputError(flag + "-unit: the file gives the unit of column '" + recording.channel_names[first] +
+                     "' (drop the flag)");
   }
   return file_unit;
 }
@@ -241,6 +243,8 @@ v1::AssessBalanceRequest AssessFlags::MakeRequest(const std::vector<std::string>
       factor = ToSi(cop_unit_).factor;
     } else if (recording.channel_units[0] != "m") {
       throw InputError("--ap-ml: the COP columns must be lengths (m, cm, mm)");
+    } else if (!cop_unit_.empty()) {
+      throw InputError("--cop-unit: the file gives the unit of the COP columns (drop the flag)");
     }
     // Sway measures of COP read best in cm (clinical force-plate reports).
     factor *= 100.0;

@@ -148,7 +148,8 @@ std::string ChartsSection(const v1::AssessBalanceResponse& r) {
   }
   const bool cop = r.model() == "cop";
   const std::string unit = cop && r.sway_size() > 0 ? r.sway(0).unit() : "deg";
-  const std::string quantity = cop ? "COP" : "tilt";
+  // The double pendulum's q1, q2 are ankle and hip angles, not tilts.
+  const std::string quantity = cop ? "COP" : r.model() == "double_inverted_pendulum" ? "joint angle" : "tilt";
   std::string h = "<h2>Sway</h2>\n";
   // All trials on one scale, so they compare at a glance.
   std::vector<Trace> all;

@@ -120,6 +120,21 @@ TEST(AssessDipTest, TwoSensorGainsWithJackknifeErrors) {
   char cell[64];
   std::snprintf(cell, sizeof cell, "%.*f \u00b1 %.*f", decimals, k[0].get<double>(), decimals, se0);
   EXPECT_NE(t.out.find(cell), std::string::npos) << cell << "\n" << t.out;
+
+  // The report shows the same gains; the sagittal double pendulum has q1
+  // and q2 traces and no stabilogram: one chart per trial.
+  std::vector<std::string> report = {"--grpc", server.grpc(), "report", "--subject", "SIM-DIP", "--out",
+                                     work.Path("dip.html")};
+  report.insert(report.end(), args.begin() + 3, args.end());
+  const RunResult h = Cli(work, report);
+  ASSERT_EQ(h.code, 0) << h.err;
+  const std::string html = testing::Slurp(work.Path("dip.html"));
+  EXPECT_NE(html.find("Controller gains"), std::string::npos);
+  EXPECT_NE(html.find(cell), std::string::npos) << cell;
+  EXPECT_NE(html.find("q2 (hip)"), std::string::npos);
+  size_t svgs = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, static_cast<size_t>(kTrials));
 }
 
 }  // namespace

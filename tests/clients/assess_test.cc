@@ -173,6 +173,25 @@ TEST(AssessInputTest, UnitsAreNeverGuessed) {
   // 0.01 rad/s = 0.573 deg/s (both exact up to printing).
   EXPECT_NE(ok.out.find("1.306"), std::string::npos) << ok.out;
   EXPECT_NE(ok.out.find("0.573"), std::string::npos) << ok.out;
+
+  // Units in the header are converted: g and deg/s. The same constant
+  // posture in g (9.81 / 9.80665 etc. would be a different angle only if
+  // the three axes were scaled differently) gives the same tilt, and
+  // 0.5 deg/s of gyro bias prints as 0.5.
+  std::string csv_g = "ax[g],ay[g],az[g],gx[deg/s],gy[deg/s],gz[deg/s]\n";
+  for (int i = 0; i < 200; ++i) csv_g += "1.0,0.0101937,0.0203874,0.5,0,0\n";
+  const std::string file_g = work.File("imu_g.csv", csv_g);
+  const RunResult g = Cli(work, {"imu", "--sample-period", "0.01", "--acc", "ax,ay,az", "--gyr", "gx,gy,gz", file_g});
+  ASSERT_EQ(g.code, 0) << g.err;
+  // atan2(|(0.0101937, 0.0203874)|, 1) = 1.3058 deg, as above.
+  EXPECT_NE(g.out.find("1.306"), std::string::npos) << g.out;
+  EXPECT_NE(g.out.find("  0.5, "), std::string::npos) << g.out;  // y, z: rounding of 0
+  // A unit flag for a column whose header has one is an error, never a
+  // silent override.
+  const RunResult clash = Cli(work, {"imu", "--sample-period", "0.01", "--acc", "ax,ay,az", "--acc-unit", "m/s^2",
+                                     "--gyr", "gx,gy,gz", file_g});
+  EXPECT_EQ(clash.code, 1);
+  EXPECT_NE(clash.err.find("drop the flag"), std::string::npos) << clash.err;
 }
 
 }  // namespace
