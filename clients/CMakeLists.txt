@@ -1,5 +1,5 @@
 # balance-id: one command-line client for every method (clients/cli), over
-# gRPC stubs from bid_proto or REST via cpp-httplib; no dependency on core/.
+# gRPC stubs from bid_proto or REST via cpp-httplib; of core/ only bid_imu (the local `imu` preview).
 # Library bid_clients holds everything but main(), for the tests and benches.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
