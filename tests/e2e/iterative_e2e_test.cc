@@ -10,6 +10,7 @@
 #include "core/control/controller_gain.h"
 #include "core/control/dip_simulator.h"
 #include "core/control/lee_paper_case.h"
+#include "core/identification/estimators.h"
 #include "core/identification/gmm_estimator.h"
 #include "core/identification/ml_estimator.h"
 #include "tests/e2e/both_transports_fixture.h"
@@ -24,15 +25,16 @@ constexpr char kRoute[] = "/v1:identifySystem";
 struct NoisyDip {
   control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
   identification::TrialSet data;
+  identification::TrialSet states;  // the same trials without sensor noise
   IdentifySystemRequest request;
 };
 
-// 5 trials x 4000 samples of case 1 at sigma_e = 0.01, sigma_v = 0.005.
+// The paper's 5 trials x 9000 samples of case 1 at sigma_e = 0.01,
+// sigma_v = 0.005: the cell where CR(10) is worst.
 const NoisyDip& Dip() {
   static const NoisyDip d = [] {
     NoisyDip n;
     control::DipSimulationOptions o;
-    o.num_samples = 4000;
     o.sensory_noise_sd = 0.01;
     o.motor_noise_sd = 0.01;
     o.measurement_noise_sd = 0.005;
@@ -40,6 +42,12 @@ const NoisyDip& Dip() {
     o.seed = 21;
     n.data.sample_period = o.dt;
     n.data.trials = control::SimulateDip(n.paper.parameters, n.paper.lqr.K, o);
+    // The sensor noise v is drawn after e and eta at every step, so the same
+    // seed without it gives the same trajectories.
+    control::DipSimulationOptions clean = o;
+    clean.measurement_noise_sd = 0.0;
+    n.states.sample_period = o.dt;
+    n.states.trials = control::SimulateDip(n.paper.parameters, n.paper.lqr.K, clean);
     auto* rec = n.request.mutable_recording();
     rec->set_channel_count(4);
     rec->set_sample_period_s(o.dt);
@@ -78,7 +86,16 @@ TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLa
   const identification::MlEstimate direct = identification::EstimateMl(d.data, o);
   EXPECT_EQ((ToEigen(out.closed_loop()) - direct.A).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(out.iterative().iterations(), static_cast<uint32_t>(direct.summary.iterations));
-  EXPECT_TRUE(out.iterative().converged());
+  // EM may stop at its iteration limit where the noise is this large (it
+  // creeps); then the response says so in a warning.
+  EXPECT_EQ(out.iterative().converged(), direct.summary.converged);
+  if (!out.iterative().converged()) {
+    bool warned = false;
+    for (const std::string& w : out.metadata().warnings()) {
+      warned = warned || w.rfind("NOT_CONVERGED", 0) == 0;
+    }
+    EXPECT_TRUE(warned);
+  }
   // The estimated sensor noise of the angle channels is the simulated 0.005
   // (position channels are well determined: within 10 %).
   ASSERT_EQ(out.iterative().measurement_noise_sd_size(), 4);
@@ -93,9 +110,20 @@ TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLa
       control::RelativeSpectralError(d.paper.lqr.K, ToEigen(out.controller_gain()));
   const double e_cr =
       control::RelativeSpectralError(d.paper.lqr.K, ToEigen(cr_out.controller_gain()));
-  std::printf("e_K: ML %.4f, CR(10) %.4f\n", e_ml, e_cr);
-  EXPECT_LT(e_ml, e_cr);
-  EXPECT_LT(e_ml, 0.10);
+  // The floor: OLS on the noise-free states of the same trials.
+  identification::EstimatorOptions eo;
+  eo.compute_standard_errors = false;
+  const double e_floor = control::RelativeSpectralError(
+      d.paper.lqr.K, control::EstimateContinuousGainFromDiscrete(
+                         d.paper.continuous, identification::EstimateOls(d.states, eo).A, 0.01)
+                         .K);
+  std::printf("e_K: ML %.4f, CR(10) %.4f, floor (OLS on clean states) %.4f\n", e_ml, e_cr,
+              e_floor);
+  // Over seeds 1-5 of this cell ML averaged 2.8 % against CR(10)'s 32 % and
+  // a 2.5 % floor (docs/identification.md): at least halving CR's error and
+  // staying within 3 points of the floor leaves room for one seed's spread.
+  EXPECT_LT(e_ml, 0.5 * e_cr);
+  EXPECT_LT(e_ml, e_floor + 0.03);
 }
 
 TEST_F(IterativeE2e, GmmIsTheCoresEstimate) {
