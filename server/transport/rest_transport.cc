@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cctype>
+#include <charconv>
 
 #include "server/transport/json_codec.h"
 #include "server/transport/openapi.h"
@@ -255,7 +256,18 @@ bool RestTransport::Start(const RestOptions& options, std::string* error) {
     return false;
   }
   const std::string host = options.address.substr(0, colon);
-  const int port = std::atoi(options.address.c_str() + colon + 1);
+  // The whole port must be a number in [0, 65535]: "h:abc" or "h:80x" is an
+  // error, never port 0 (any) by accident.
+  int port = -1;
+  {
+    const char* first = options.address.c_str() + colon + 1;
+    const char* last = options.address.c_str() + options.address.size();
+    const auto [end, ec] = std::from_chars(first, last, port);
+    if (ec != std::errc() || end != last || first == last || port < 0 || port > 65535) {
+      *error = "--rest-addr must be host:port with a port in 0..65535, got " + options.address;
+      return false;
+    }
+  }
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(32u, 4 * std::thread::hardware_concurrency());

@@ -297,3 +297,27 @@ TEST(BinaryE2e, HelpListsFlagsAndSigtermDrainsAndExitsZero) {
 
 }  // namespace
 }  // namespace balance::e2e
+
+namespace balance::e2e {
+namespace {
+
+// A listen address whose port is not a whole number in 0..65535 stops the
+// server with a message naming the flag, instead of binding a random port.
+TEST(BinaryE2e, MalformedListenPortsAreRefused) {
+  const std::string binary = BID_SERVER_BINARY;
+  TempDir dir;
+  for (const char* addr : {"127.0.0.1:abc", "127.0.0.1:80x", "127.0.0.1:70000", "127.0.0.1:"}) {
+    SCOPED_TRACE(addr);
+    const std::string out = (dir.path() / "out.txt").string();
+    const int status = std::system((binary + " --no-cache --grpc-addr=127.0.0.1:0 --rest-addr=" +
+                                    addr + " > " + out + " 2>&1")
+                                       .c_str());
+    EXPECT_NE(status, 0);
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("--rest-addr"), std::string::npos) << text;
+  }
+}
+
+}  // namespace
+}  // namespace balance::e2e
