@@ -23,11 +23,10 @@
 #include "core/control/lee_paper_case.h"
 #include "core/identification/lag_products.h"
 #include "core/imu/synthetic_imu.h"
+#include "bench/server/latency_report.h"
 #include "server/app/server_app.h"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::string CpuModel() {
   std::ifstream in("/proc/cpuinfo");
@@ -35,24 +34,6 @@ std::string CpuModel() {
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   }
   return "unknown";
-}
-
-double Report(const char* name, int n, const std::function<bool(int)>& call) {
-  for (int i = 0; i < 2; ++i) call(-1 - i);  // warm up
-  std::vector<double> ms;
-  for (int i = 0; i < n; ++i) {
-    const auto t0 = Clock::now();
-    if (!call(i)) {
-      std::printf("%-52s FAILED\n", name);
-      return 0;
-    }
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  const double p50 = ms[ms.size() / 2];
-  std::printf("%-52s p50 %8.2f ms  p90 %8.2f ms  (n=%d)\n", name, p50,
-              ms[std::min(ms.size() - 1, ms.size() * 9 / 10)], n);
-  return p50;
 }
 
 void AddSensor(const balance::imu::ImuSensorRecording& s, balance::v1::SensorPlacement placement,
@@ -142,7 +123,7 @@ int main(int argc, char** argv) {
   }
   auto* first_acc = assess.mutable_imu()->mutable_trials(0)->mutable_sensors(0)->mutable_acceleration();
   const double acc0 = first_acc->Get(0);
-  const double p_assess = Report("gRPC AssessBalance, 2 IMUs, cache miss", n, [&](int i) {
+  const double p_assess = balance::bench::ReportLatency("gRPC AssessBalance, 2 IMUs, cache miss", n, 2, [&](int i) {
     first_acc->Set(0, acc0 + 1e-12 * (i + 3));
     grpc::ClientContext ctx;
     balance::v1::AssessBalanceResponse out;
@@ -152,7 +133,7 @@ int main(int argc, char** argv) {
   auto* first_state = identify.mutable_recording()->mutable_trials(0)->mutable_data();
   const double x0 = first_state->Get(0);
   const double p_identify =
-      Report("gRPC IdentifySystem of the derived states, cache miss", n, [&](int i) {
+      balance::bench::ReportLatency("gRPC IdentifySystem of the derived states, cache miss", n, 2, [&](int i) {
         first_state->Set(0, x0 + 1e-15 * (i + 3));
         grpc::ClientContext ctx;
         balance::v1::IdentifySystemResponse out;

@@ -25,30 +25,16 @@
 #include <grpcpp/grpcpp.h>
 
 #include "balance/v1/balance.grpc.pb.h"
+#include "bench/server/latency_report.h"
 #include "bench/server/request_fixture.h"
 #include "server/app/server_app.h"
 #include "server/transport/json_codec.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
+// Every timed call of this benchmark ignores its index.
 void Report(const char* name, int n, const std::function<bool()>& call) {
-  for (int i = 0; i < 5; ++i) call();  // warm up connections and caches
-  std::vector<double> ms;
-  ms.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    const auto t0 = Clock::now();
-    if (!call()) {
-      std::printf("%-44s FAILED\n", name);
-      return;
-    }
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  auto q = [&](double p) { return ms[std::min<size_t>(ms.size() - 1, p * ms.size())]; };
-  std::printf("%-44s p50 %8.3f ms  p90 %8.3f ms  p99 %8.3f ms  (n=%d)\n", name, q(0.5),
-              q(0.9), q(0.99), n);
+  balance::bench::ReportLatency(name, n, 5, [&call](int) { return call(); });
 }
 
 }  // namespace
