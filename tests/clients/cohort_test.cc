@@ -1,4 +1,4 @@
-// `balance-id cohort` on a simulated cohort of 50 subjects (5 trials x 9000
+// `balance-id cohort` on a simulated cohort of 200 subjects (5 trials x 9000
 // samples x 4 channels each, CSV files written here) against the real
 // server: killed with SIGKILL halfway, resumed without redoing finished
 // subjects, and its summary equal to per-subject `identify` calls.
@@ -23,7 +23,7 @@ using testing::ServerProcess;
 using testing::Slurp;
 using testing::TempDir;
 
-constexpr int kSubjects = 50, kTrials = 5, kSamples = 9000, kChannels = 4;
+constexpr int kSubjects = 200, kTrials = 5, kSamples = 9000, kChannels = 4;
 
 // x[t+1] = A x[t] + w[t], w ~ N(0, I): a stable A (spectral radius 0.95),
 // the same for every subject, seeded per subject and trial.
