@@ -3,7 +3,7 @@
 // Encoding: see EncodeJson below.
 //
 // Decoding has two paths that must agree (tests/e2e/json_codec_test.cc):
-//  * DecodeJsonFast: a schema-driven simdjson (On Demand) decoder that
+//  * DecodeJsonFast: a schema-driven simdjson (DOM parser) decoder that
 //    parses packed `repeated double` arrays at ~1 GB/s straight into the
 //    message's RepeatedField — the REST ingest path;
 //  * DecodeJsonReference: google::protobuf::util::JsonStringToMessage,
