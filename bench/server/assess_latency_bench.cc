@@ -23,6 +23,7 @@
 #include "core/control/lee_paper_case.h"
 #include "core/identification/lag_products.h"
 #include "core/imu/synthetic_imu.h"
+#include "bench/server/bench_server.h"
 #include "bench/server/latency_report.h"
 #include "server/app/server_app.h"
 
@@ -86,18 +87,11 @@ balance::v1::AssessBalanceRequest TwoImuRecording() {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 20;
   const auto dir = std::filesystem::temp_directory_path() / "balance-bench-assess";
-  std::filesystem::remove_all(dir);
-  balance::server::ServerConfig config;
-  config.rest_addr = "127.0.0.1:0";
-  config.grpc_addr = "127.0.0.1:0";
-  config.cache_path = (dir / "cache.sqlite").string();
-  config.access_log = false;
-  balance::server::ServerApp app(config);
-  std::string error;
-  if (!app.Start(&error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
+  const balance::server::ServerConfig config = balance::bench::BenchServerConfig(dir);
+  const std::unique_ptr<balance::server::ServerApp> server =
+      balance::bench::StartBenchServer(config);
+  if (!server) return 1;
+  balance::server::ServerApp& app = *server;
   std::printf("cpu: %s; lag-product kernel: %s\n", CpuModel().c_str(),
               balance::identification::LagProductIsaName(
                   balance::identification::LagProductActiveIsa()));

@@ -25,6 +25,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "balance/v1/balance.grpc.pb.h"
+#include "bench/server/bench_server.h"
 #include "bench/server/latency_report.h"
 #include "bench/server/request_fixture.h"
 #include "server/app/server_app.h"
@@ -42,18 +43,11 @@ void Report(const char* name, int n, const std::function<bool()>& call) {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 200;
   const auto dir = std::filesystem::temp_directory_path() / "balance-bench-latency";
-  std::filesystem::remove_all(dir);
-  balance::server::ServerConfig config;
-  config.rest_addr = "127.0.0.1:0";
-  config.grpc_addr = "127.0.0.1:0";
-  config.cache_path = (dir / "cache.sqlite").string();
-  config.access_log = false;
-  balance::server::ServerApp app(config);
-  std::string error;
-  if (!app.Start(&error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
+  const balance::server::ServerConfig config = balance::bench::BenchServerConfig(dir);
+  const std::unique_ptr<balance::server::ServerApp> server =
+      balance::bench::StartBenchServer(config);
+  if (!server) return 1;
+  balance::server::ServerApp& app = *server;
   balance::v1::IdentifySystemRequest uncached = balance::bench::IssueFiveRequest();
   uncached.mutable_options()->set_bypass_cache(true);
   const balance::v1::IdentifySystemRequest cached = balance::bench::IssueFiveRequest();
@@ -202,11 +196,10 @@ int main(int argc, char** argv) {
     std::ofstream(token) << "bench-token-0123456789abcdef\n";
     balance::server::ServerConfig auth_config = config;
     auth_config.token_file = token.string();
-    balance::server::ServerApp auth_app(auth_config);
-    if (!auth_app.Start(&error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return 1;
-    }
+    const std::unique_ptr<balance::server::ServerApp> auth_server =
+        balance::bench::StartBenchServer(auth_config);
+    if (!auth_server) return 1;
+    balance::server::ServerApp& auth_app = *auth_server;
     auto auth_channel = grpc::CreateCustomChannel(
         "127.0.0.1:" + std::to_string(auth_app.grpc_port()),
         grpc::InsecureChannelCredentials(), args);

@@ -122,7 +122,7 @@ Status Compute(const AnalyzeDelayStabilityRequest& r, AnalyzeDelayStabilityRespo
   ToProto(line.UpperPolyline(), out->mutable_separation_upper());
 
   // Worst-case gamma_1 around (p, d): by default along the node-spiral line
-  // with d within +-f (seed 002 Fig. 4c, reproduces the paper's numbers,
+  // with d within +-f (Zelei et al. 2021, Fig. 4c; reproduces the paper's numbers,
   // docs/delay.md); SENSITIVITY_MODE_BOX: the p, d box of eq. (8).
   dl::SensitivityOptions so;
   so.relative_perturbation = r.sensitivity_fraction();

@@ -45,7 +45,7 @@ void CheckMarkers(const balance::v1::SagittalMarkers& m, const std::string& fiel
 // the start rather than the samples.
 void CheckWindowStart(const FitDelayedPdRequest& r, const balance::v1::RecoveryTrial& t,
                       const std::string& field, Violations* v) {
-  constexpr double kDelayRangeS = 0.4;  // tau sweep [0, 0.4] s (seed 002)
+  constexpr double kDelayRangeS = 0.4;  // tau sweep [0, 0.4] s (Zelei et al. 2021, Methods)
   const bool release = t.release_time_s() > 0;
   const double start = release ? t.release_time_s() : t.t1_s();
   const double period = r.sample_period_s();
@@ -232,7 +232,7 @@ Status Compute(const FitDelayedPdRequest& r, FitDelayedPdResponse* out,
                     ? balance::v1::SEPARATION_BRANCH_UPPER
                     : balance::v1::SEPARATION_BRANCH_LOWER);
   c->set_gamma_per_s(s.closest.gamma);
-  // H3 of seed 002 is p^ > p* and d^ > d* (ClosestSeparationPoint::h3_upper);
+  // Hypothesis H3 of Zelei et al. 2021 is p^ > p* and d^ > d* (ClosestSeparationPoint::h3_upper);
   // the branch by root structure is reported beside it because the two
   // differ near the top end of the upper branch.
   c->set_h3_upper(s.closest.h3_upper);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/clients/process_util.h"
+#include "tests/clients/shared_server_test.h"
 #include "tests/clients/reader_test_util.h"
 
 namespace balance::clients {
@@ -22,6 +23,7 @@ using testing::ColumnByIstream;
 using testing::RunResult;
 using testing::RunToEnd;
 using testing::ServerProcess;
+using testing::SharedServerTest;
 using testing::TempDir;
 
 const std::string kBin = BALANCE_ID_BIN;
@@ -45,22 +47,7 @@ size_t XsensStandingEnd() {
   return meta.at("TrialBoundaries").at(0).get<size_t>() - 100;
 }
 
-class AssessTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
-    server_ = new ServerProcess(dir_->Path(""));
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    delete dir_;
-  }
-  void SetUp() override { ASSERT_TRUE(server_->up()) << "balance-id-server did not start"; }
-  static TempDir* dir_;
-  static ServerProcess* server_;
-};
-TempDir* AssessTest::dir_ = nullptr;
-ServerProcess* AssessTest::server_ = nullptr;
+class AssessTest : public SharedServerTest {};
 
 TEST_F(AssessTest, BdsCopSwayMatchesAnIndependentComputation) {
   if (!std::filesystem::exists(kBds)) GTEST_SKIP() << "BDS data absent: " << kBds;

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "tests/clients/process_util.h"
+#include "tests/clients/shared_server_test.h"
 #include "tests/clients/reader_test_util.h"
 
 namespace balance::clients {
@@ -16,6 +17,7 @@ namespace {
 using testing::RunToEnd;
 using testing::RunResult;
 using testing::ServerProcess;
+using testing::SharedServerTest;
 using testing::TempDir;
 
 const std::string kBin = BALANCE_ID_BIN;
@@ -89,22 +91,7 @@ TEST(CliFlagsTest, UnreachableServerExitsThree) {
   EXPECT_EQ(rest.code, 3) << rest.err;
 }
 
-class CliServerTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
-    server_ = new ServerProcess(dir_->Path(""));
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    delete dir_;
-  }
-  void SetUp() override { ASSERT_TRUE(server_->up()) << "balance-id-server did not start"; }
-  static TempDir* dir_;
-  static ServerProcess* server_;
-};
-TempDir* CliServerTest::dir_ = nullptr;
-ServerProcess* CliServerTest::server_ = nullptr;
+class CliServerTest : public SharedServerTest {};
 
 TEST_F(CliServerTest, SimulateThenIdentifyOverBothTransports) {
   TempDir work;

@@ -20,6 +20,7 @@
 #include "core/identification/estimators.h"
 #include "core/imu/synthetic_imu.h"
 #include "tests/e2e/both_transports_fixture.h"
+#include "tests/e2e/matrix_message.h"
 
 namespace balance::e2e {
 namespace {
@@ -98,14 +99,6 @@ const DipRecording& Dip() {
 
 Eigen::MatrixXd Centered(const Eigen::MatrixXd& x) { return x.rowwise() - x.colwise().mean(); }
 double Rms(const Eigen::VectorXd& e) { return std::sqrt(e.squaredNorm() / e.size()); }
-
-Eigen::MatrixXd ToEigen(const balance::v1::Matrix& m) {
-  Eigen::MatrixXd out(m.rows(), m.cols());
-  for (uint32_t i = 0; i < m.rows(); ++i) {
-    for (uint32_t j = 0; j < m.cols(); ++j) out(i, j) = m.data(i * m.cols() + j);
-  }
-  return out;
-}
 
 class AssessE2e : public BothTransportsTest {};
 

@@ -14,6 +14,7 @@
 #include "core/identification/gmm_estimator.h"
 #include "core/identification/ml_estimator.h"
 #include "tests/e2e/both_transports_fixture.h"
+#include "tests/e2e/matrix_message.h"
 
 namespace balance::e2e {
 namespace {
@@ -61,14 +62,6 @@ const NoisyDip& Dip() {
     return n;
   }();
   return d;
-}
-
-Eigen::MatrixXd ToEigen(const balance::v1::Matrix& m) {
-  Eigen::MatrixXd out(m.rows(), m.cols());
-  for (uint32_t i = 0; i < m.rows(); ++i) {
-    for (uint32_t j = 0; j < m.cols(); ++j) out(i, j) = m.data(i * m.cols() + j);
-  }
-  return out;
 }
 
 class IterativeE2e : public BothTransportsTest {};
