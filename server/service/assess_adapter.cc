@@ -13,6 +13,7 @@
 #include "core/imu/sway_measures.h"
 #include "core/imu/sway_states.h"
 #include "server/service/assess_csv.h"
+#include "server/service/core_error_status.h"
 #include "server/service/method.h"
 #include "server/service/validation.h"
 
@@ -437,19 +438,7 @@ Status Compute(const AssessBalanceRequest& r, AssessBalanceResponse* out,
   }
   static const MethodSpec identify = IdentifySystemMethod();
   Status s = identify.normalize(&id, ServiceLimits{});
-  if (s.ok()) {
-    try {
-      s = identify.compute(id, out->mutable_identification(), ctx);
-    } catch (const balance::InvalidInput& e) {
-      s = Status(Code::kInvalidArgument, e.what(),
-                 {FieldViolation{identify.arguments.ToRequestPath(e.argument(), "recording"),
-                                 e.rule()}});
-    } catch (const balance::NumericalFailure& e) {
-      s = Status(Code::kFailedPrecondition, e.what(),
-                 {FieldViolation{identify.arguments.ToRequestPath(e.argument(), "recording"),
-                                 e.rule()}});
-    }
-  }
+  if (s.ok()) s = ComputeWithFieldErrors(identify, id, out->mutable_identification(), ctx);
   if (!s.ok()) return ForSource(std::move(s), r);
   // The identification's warnings (e.g. few samples for m) are the
   // assessment's; its metadata is otherwise the outer response's.

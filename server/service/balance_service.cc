@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/common/check.h"
+#include "server/service/core_error_status.h"
 #include "server/service/method_table.h"
 #include "server/service/version.h"
 #include "storage/sha256.h"
@@ -229,21 +230,11 @@ Status BalanceService::Compute(const MethodSpec& method,
     ~Release() { l->Release(); }
   } release{&limiter_};
   try {
-    Status s = method.compute(request, response, ctx);
+    Status s = ComputeWithFieldErrors(method, request, response, ctx);
     if (s.ok() && ctx.IsCancelled()) {
       return Status(Code::kCancelled, "call cancelled or deadline exceeded");
     }
     return s;
-  } catch (const balance::InvalidInput& e) {
-    return Status(Code::kInvalidArgument, e.what(),
-                  {FieldViolation{method.arguments.ToRequestPath(e.argument(),
-                                                                 method.primary_field),
-                                  e.rule()}});
-  } catch (const balance::NumericalFailure& e) {
-    return Status(Code::kFailedPrecondition, e.what(),
-                  {FieldViolation{method.arguments.ToRequestPath(e.argument(),
-                                                                 method.primary_field),
-                                  e.rule()}});
   } catch (const std::bad_alloc&) {
     return Status(Code::kResourceExhausted, "out of memory for this request");
   } catch (const std::exception&) {
