@@ -100,14 +100,19 @@ inline std::pair<std::string, std::string> SplitLeadingField(
 
 }  // namespace internal
 
-/// Thrown for every violated precondition of a core function.
-class InvalidInput : public std::invalid_argument {
+namespace internal {
+
+// The parts every core error carries, on top of the standard exception it
+// derives from (so callers may still catch std::invalid_argument or
+// std::runtime_error).
+template <typename StandardError>
+class CoreError : public StandardError {
  public:
-  /// A check that concerns no single argument (argument() is empty).
-  explicit InvalidInput(const std::string& message)
-      : std::invalid_argument(message), rule_(message) {}
-  InvalidInput(std::string function, std::string argument, std::string rule)
-      : std::invalid_argument(internal::CheckMessage(function, argument, rule)),
+  /// An error that concerns no single argument (argument() is empty).
+  explicit CoreError(const std::string& message)
+      : StandardError(message), rule_(message) {}
+  CoreError(std::string function, std::string argument, std::string rule)
+      : StandardError(CheckMessage(function, argument, rule)),
         function_(std::move(function)),
         argument_(std::move(argument)),
         rule_(std::move(rule)) {}
@@ -122,25 +127,20 @@ class InvalidInput : public std::invalid_argument {
   std::string function_, argument_, rule_;
 };
 
+}  // namespace internal
+
+/// Thrown for every violated precondition of a core function.
+class InvalidInput : public internal::CoreError<std::invalid_argument> {
+ public:
+  using CoreError::CoreError;
+};
+
 /// Thrown when the inputs are well formed but the numerics cannot produce a
 /// meaningful answer (singular system, no convergence, unstable fit). Like
 /// InvalidInput it may name the argument whose value caused it.
-class NumericalFailure : public std::runtime_error {
+class NumericalFailure : public internal::CoreError<std::runtime_error> {
  public:
-  explicit NumericalFailure(const std::string& message)
-      : std::runtime_error(message), rule_(message) {}
-  NumericalFailure(std::string function, std::string argument, std::string rule)
-      : std::runtime_error(internal::CheckMessage(function, argument, rule)),
-        function_(std::move(function)),
-        argument_(std::move(argument)),
-        rule_(std::move(rule)) {}
-
-  const std::string& function() const { return function_; }
-  const std::string& argument() const { return argument_; }
-  const std::string& rule() const { return rule_; }
-
- private:
-  std::string function_, argument_, rule_;
+  using CoreError::CoreError;
 };
 
 /// Throws InvalidInput(function, argument, parts...) unless condition:
