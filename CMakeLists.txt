@@ -11,6 +11,16 @@ find_program(BALANCE_ID_CCACHE ccache)
 if(BALANCE_ID_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${BALANCE_ID_CCACHE})
 endif()
+# Build time. Most of a cold build is parsing and instantiating the same
+# Eigen, gtest, protobuf and gRPC templates in every translation unit, so each
+# target compiles its sources as a few unity translation units (a file that
+# cannot share one sets SKIP_UNITY_BUILD_INCLUSION). Test code is built with
+# -O1 (the libraries it exercises keep the build type's flags).
+option(BALANCE_ID_UNITY_BUILD "Compile each target as a few unity translation units" ON)
+if(BALANCE_ID_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -37,6 +47,7 @@ function(bid_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 60

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/common/check.h"
+#include "core/delay/sinc.h"
 #include "core/delay/fastest_decay.h"
 
 namespace balance::delay {
@@ -19,9 +20,7 @@ const char* ToString(SeparationBranch branch) {
 
 namespace {
 
-double Sinc(double w) {
-  return std::fabs(w) < 1e-4 ? 1.0 - w * w / 6.0 : std::sin(w) / w;
-}
+using internal::Sinc;
 
 // Real-root condition of the upper branch divided by w^2 (stable form of
 // ((A - w^2) cos w - 2 x w sin w - A) / w^2, see header).

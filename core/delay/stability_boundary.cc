@@ -3,13 +3,12 @@
 #include <cmath>
 
 #include "core/common/check.h"
+#include "core/delay/sinc.h"
 
 namespace balance::delay {
 namespace {
 
-double Sinc(double w) {
-  return std::fabs(w) < 1e-4 ? 1.0 - w * w / 6.0 : std::sin(w) / w;
-}
+using internal::Sinc;
 
 // (p~(w) - a~) / w^2 in a form without cancellation at small w:
 // ((w^2 + a~) cos w - a~) / w^2 = cos w - (a~/2) sinc^2(w/2).

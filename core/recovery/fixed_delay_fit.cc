@@ -16,7 +16,7 @@ namespace balance::recovery {
 
 namespace {
 
-void CheckPrepared(const PreparedRecovery& s, const char* fn) {
+void CheckPreparedForFixedDelay(const PreparedRecovery& s, const char* fn) {
   const Eigen::Index n = s.theta.size();
   Require(std::isfinite(s.sample_period_s) && s.sample_period_s > 0.0, fn,
           Argument("prepared.sample_period_s"), "must be finite and > 0");
@@ -46,7 +46,7 @@ struct Regression {
 
 Regression BuildRegression(const PreparedRecovery& s, double a, double tau,
                            const char* fn) {
-  CheckPrepared(s, fn);
+  CheckPreparedForFixedDelay(s, fn);
   Require(std::isfinite(tau) && tau >= 0.0, fn, Argument("tau_s"),
           "must be finite and >= 0");
   Require(std::isfinite(a), fn, Argument("a"), "must be finite");

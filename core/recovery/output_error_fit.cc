@@ -221,7 +221,7 @@ class OutputErrorResidual {
   double tau_lo_, tau_hi_;
 };
 
-void CheckPrepared(const PreparedRecovery& s, const char* fn) {
+void CheckPreparedForOutputError(const PreparedRecovery& s, const char* fn) {
   const Eigen::Index n = s.theta.size();
   Require(std::isfinite(s.sample_period_s) && s.sample_period_s > 0.0, fn,
           Argument("prepared.sample_period_s"), "must be finite and > 0");
@@ -268,7 +268,7 @@ Eigen::VectorXd SimulateOutputErrorWindow(const PreparedRecovery& prepared,
                                           const OutputErrorFitOptions& options,
                                           OutputErrorFitSummary* summary) {
   constexpr const char* kFn = "SimulateOutputErrorWindow";
-  CheckPrepared(prepared, kFn);
+  CheckPreparedForOutputError(prepared, kFn);
   Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
   Require(std::isfinite(p), kFn, Argument("p"), "must be finite");
   Require(std::isfinite(d), kFn, Argument("d"), "must be finite");
@@ -305,7 +305,7 @@ OutputErrorFitSummary FitOutputError(const PreparedRecovery& prepared, double a,
                                      const OutputErrorFitOptions& options) {
   constexpr const char* kFn = "FitOutputError";
   RequireValid(options, kFn);
-  CheckPrepared(prepared, kFn);
+  CheckPreparedForOutputError(prepared, kFn);
   Require(std::isfinite(a), kFn, Argument("a"), "must be finite");
   Require(std::isfinite(start_p), kFn, Argument("start_p"), "must be finite");
   Require(std::isfinite(start_d), kFn, Argument("start_d"), "must be finite");

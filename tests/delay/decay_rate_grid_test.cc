@@ -7,11 +7,11 @@
 #include "core/common/check.h"
 #include "core/delay/rightmost_roots.h"
 #include "core/delay/stability_boundary.h"
+#include "tests/delay/test_plant.h"
 
 namespace balance::delay {
 namespace {
 
-const DelayedPdPlant kPlant{0.7, 0.2};
 
 // Warm-started grid values equal independent cold solves at every point
 // (the chart crosses the separation line, the boundary and the unstable
@@ -19,19 +19,19 @@ const DelayedPdPlant kPlant{0.7, 0.2};
 TEST(ComputeDecayRateGrid, EqualsPointwiseColdSolves) {
   const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(17, 0.0, 14.0);
   const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(13, 0.0, 8.0);
-  const DecayRateGrid grid = ComputeDecayRateGrid(kPlant, p, d);
+  const DecayRateGrid grid = ComputeDecayRateGrid(kTestPlant, p, d);
   EXPECT_EQ(grid.uncertified, 0);
   EXPECT_LT(grid.cold_starts, 17 * 13);
   for (int i = 0; i < d.size(); ++i)
     for (int j = 0; j < p.size(); ++j) {
-      const RightmostRoots r = ComputeRightmostRoots(kPlant, p(j), d(i));
+      const RightmostRoots r = ComputeRightmostRoots(kTestPlant, p(j), d(i));
       // Same roots polished the same way; 1e-9 allows a different member of
       // a (rounding-split) cluster to be reached.
       EXPECT_NEAR(grid.gamma1(i, j), r.gamma1, 1e-9) << p(j) << "," << d(i);
     }
   DecayRateGridOptions two;
   two.threads = 2;
-  const DecayRateGrid parallel = ComputeDecayRateGrid(kPlant, p, d, two);
+  const DecayRateGrid parallel = ComputeDecayRateGrid(kTestPlant, p, d, two);
   EXPECT_LT((parallel.gamma1 - grid.gamma1).cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -54,14 +54,14 @@ TEST(ExtractContourLines, TracesACircle) {
 TEST(ExtractContourLines, ZeroLevelFollowsStabilityBoundary) {
   const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(41, 0.2, 14.0);
   const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(31, 0.05, 8.5);
-  const DecayRateGrid grid = ComputeDecayRateGrid(kPlant, p, d);
+  const DecayRateGrid grid = ComputeDecayRateGrid(kTestPlant, p, d);
   const std::vector<Polyline> lines =
       ExtractContourLines(p, d, grid.gamma1, 0.0);
-  const StabilityBoundary b = ComputeStabilityBoundary(kPlant, 4000);
+  const StabilityBoundary b = ComputeStabilityBoundary(kTestPlant, 4000);
   ASSERT_FALSE(lines.empty());
   for (const Polyline& line : lines)
     for (const ChartPoint& q : line) {
-      double best = std::fabs(q.p - kPlant.a);  // distance to p = a
+      double best = std::fabs(q.p - kTestPlant.a);  // distance to p = a
       if (q.d < b.static_segment[0].d || q.d > b.static_segment[1].d)
         best = 1e9;
       for (const ChartPoint& c : b.hopf_curve)
@@ -77,10 +77,10 @@ TEST(ExtractContourLines, ZeroLevelFollowsStabilityBoundary) {
 // error of the grid (spacing ~0.1 in p and d; gamma_1 has a kink on the
 // separation line, so the bound is loose: 8 % of |gamma*|).
 TEST(ExtractContourLines, Figure3ContoursHoldTheirLevel) {
-  const double gamma_star = (-2.0 + std::sqrt(2.0 + kPlant.a * kPlant.tau * kPlant.tau)) / kPlant.tau;
+  const double gamma_star = (-2.0 + std::sqrt(2.0 + kTestPlant.a * kTestPlant.tau * kTestPlant.tau)) / kTestPlant.tau;
   const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(81, 0.5, 9.0);
   const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(61, 0.5, 6.5);
-  const DecayRateGrid grid = ComputeDecayRateGrid(kPlant, p, d);
+  const DecayRateGrid grid = ComputeDecayRateGrid(kTestPlant, p, d);
   for (double f : {1.0 / 3.0, 2.0 / 3.0}) {
     const std::vector<Polyline> lines =
         ExtractContourLines(p, d, grid.gamma1, f * gamma_star);
@@ -88,7 +88,7 @@ TEST(ExtractContourLines, Figure3ContoursHoldTheirLevel) {
     size_t vertices = 0;
     for (const Polyline& line : lines)
       for (size_t k = 0; k < line.size(); k += 7, ++vertices)
-        EXPECT_NEAR(ComputeRightmostRoots(kPlant, line[k].p, line[k].d).gamma1,
+        EXPECT_NEAR(ComputeRightmostRoots(kTestPlant, line[k].p, line[k].d).gamma1,
                     f * gamma_star, 0.08 * std::fabs(gamma_star));
     EXPECT_GT(vertices, 10u);
   }
@@ -101,14 +101,14 @@ TEST(ComputeDecayRateGrid, RejectsBadInput) {
   Eigen::VectorXd bad = ok;
   bad(1) = NAN;
   Eigen::VectorXd decreasing = -ok;
-  EXPECT_THROW(ComputeDecayRateGrid(kPlant, one, ok), InvalidInput);
-  EXPECT_THROW(ComputeDecayRateGrid(kPlant, ok, bad), InvalidInput);
-  EXPECT_THROW(ComputeDecayRateGrid(kPlant, decreasing, ok), InvalidInput);
-  EXPECT_THROW(ComputeDecayRateGrid(kPlant, Eigen::VectorXd::LinSpaced(5000, 0, 1), ok),
+  EXPECT_THROW(ComputeDecayRateGrid(kTestPlant, one, ok), InvalidInput);
+  EXPECT_THROW(ComputeDecayRateGrid(kTestPlant, ok, bad), InvalidInput);
+  EXPECT_THROW(ComputeDecayRateGrid(kTestPlant, decreasing, ok), InvalidInput);
+  EXPECT_THROW(ComputeDecayRateGrid(kTestPlant, Eigen::VectorXd::LinSpaced(5000, 0, 1), ok),
                InvalidInput);
   DecayRateGridOptions o;
   o.threads = 0;
-  EXPECT_THROW(ComputeDecayRateGrid(kPlant, ok, ok, o), InvalidInput);
+  EXPECT_THROW(ComputeDecayRateGrid(kTestPlant, ok, ok, o), InvalidInput);
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(2, 3);
   EXPECT_THROW(ExtractContourLines(ok, ok, v, 0.0), InvalidInput);
 }

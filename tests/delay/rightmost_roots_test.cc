@@ -13,16 +13,16 @@
 #include "core/delay/root_counting.h"
 #include "core/delay/separation_line.h"
 #include "tests/delay/reference_rightmost.h"
+#include "tests/delay/test_plant.h"
 
 namespace balance::delay {
 namespace {
 
-const DelayedPdPlant kPlant{0.7, 0.2};
 
-// Issue acceptance value (8 published decimals: tolerance half a unit of the
+// The module's acceptance root, quoted to 8 decimals (tolerance half a unit of the
 // 8th decimal).
 TEST(ComputeRightmostRoots, MatchesPublishedAcceptanceRoot) {
-  const RightmostRoots r = ComputeRightmostRoots(kPlant, 3.0, 2.0);
+  const RightmostRoots r = ComputeRightmostRoots(kTestPlant, 3.0, 2.0);
   ASSERT_FALSE(r.roots.empty());
   EXPECT_TRUE(r.certified);
   EXPECT_NEAR(r.gamma1, -1.06068323, 5e-9);
@@ -35,14 +35,14 @@ TEST(ComputeRightmostRoots, MatchesPublishedAcceptanceRoot) {
 TEST(ComputeRightmostRoots, ReturnsSortedRootsOfD) {
   for (const auto& [p, d] : std::vector<std::pair<double, double>>{
            {3.0, 2.0}, {5.4, 3.6}, {10.0, 5.0}, {1.0, 0.5}, {20.0, 1.0}}) {
-    const RightmostRoots r = ComputeRightmostRoots(kPlant, p, d);
+    const RightmostRoots r = ComputeRightmostRoots(kTestPlant, p, d);
     ASSERT_GE(r.roots.size(), 1u);
     for (size_t i = 0; i < r.roots.size(); ++i) {
       const std::complex<double> z = r.roots[i];
-      const double scale = std::norm(z) + kPlant.a +
+      const double scale = std::norm(z) + kTestPlant.a +
                            (std::fabs(p) + std::fabs(d) * std::abs(z)) *
-                               std::exp(-z.real() * kPlant.tau);
-      EXPECT_LT(std::abs(EvaluateCharacteristicFunction(kPlant.a, kPlant.tau,
+                               std::exp(-z.real() * kTestPlant.tau);
+      EXPECT_LT(std::abs(EvaluateCharacteristicFunction(kTestPlant.a, kTestPlant.tau,
                                                         p, d, z)),
                 1e-13 * scale)
           << "p=" << p << " d=" << d << " root " << i;
@@ -55,7 +55,7 @@ TEST(ComputeRightmostRoots, ReturnsSortedRootsOfD) {
     // midline is the multiplicity of roots[0] (2 for a pair, 1 if real).
     if (r.roots.size() >= 2 && r.roots[0].real() - r.roots[1].real() > 1e-3) {
       const double mid = 0.5 * (r.roots[0].real() + r.roots[1].real());
-      EXPECT_EQ(CountRootsRightOf(kPlant, p, d, mid).count,
+      EXPECT_EQ(CountRootsRightOf(kTestPlant, p, d, mid).count,
                 r.roots[0].imag() > 0.0 ? 2 : 1);
     }
   }
@@ -85,20 +85,20 @@ std::vector<AgreementPoint> AgreementPoints() {
   };
   // Static boundary p = a: D(0) = p - a = 0 exactly in floating point.
   for (double d : {0.5, 2.0, 4.0})
-    points.push_back({"boundary p=a", kPlant.a, d, 0.0, 1e-12});
+    points.push_back({"boundary p=a", kTestPlant.a, d, 0.0, 1e-12});
   // Hopf boundary, eq. below (6): p(w) = (w^2 + a) cos(w tau),
   // d(w) = (w^2 + a) sin(w tau) / w. Rounding p, d moves the simple root
   // i w by ~1e-15.
   for (double w : {1.0, 3.0, 5.0}) {
-    const double k = w * w + kPlant.a;
-    points.push_back({"boundary hopf", k * std::cos(w * kPlant.tau),
-                      k * std::sin(w * kPlant.tau) / w, 0.0, 1e-12});
+    const double k = w * w + kTestPlant.a;
+    points.push_back({"boundary hopf", k * std::cos(w * kTestPlant.tau),
+                      k * std::sin(w * kTestPlant.tau) / w, 0.0, 1e-12});
   }
-  const FastestDecayPoint star = ComputeFastestDecayPoint(kPlant);
+  const FastestDecayPoint star = ComputeFastestDecayPoint(kTestPlant);
   for (double f : {0.05, 0.3, 0.6, 0.9}) {
     for (SeparationBranch b :
          {SeparationBranch::kLower, SeparationBranch::kUpper}) {
-      const SeparationLinePoint q = SeparationPointAt(kPlant, b, f * star.gamma);
+      const SeparationLinePoint q = SeparationPointAt(kTestPlant, b, f * star.gamma);
       // Double root on kLower: rounding p, d (relative 1e-16) splits it by
       // sqrt(2 dD / D'') ~ 5e-8 / tau; simple roots on kUpper.
       points.push_back({b == SeparationBranch::kLower ? "lower" : "upper",
@@ -115,10 +115,10 @@ TEST(ComputeRightmostRoots, AgreesWithArgumentPrincipleReference) {
   const std::vector<AgreementPoint> points = AgreementPoints();
   ASSERT_GE(points.size(), 20u);
   for (const AgreementPoint& pt : points) {
-    const RightmostRoots r = ComputeRightmostRoots(kPlant, pt.p, pt.d);
+    const RightmostRoots r = ComputeRightmostRoots(kTestPlant, pt.p, pt.d);
     EXPECT_TRUE(r.certified) << pt.label;
     const testing::ReferenceGamma ref = testing::ReferenceRightmostRealPart(
-        kPlant, pt.p, pt.d, -20.0, 1e-12);
+        kTestPlant, pt.p, pt.d, -20.0, 1e-12);
     ASSERT_TRUE(std::isfinite(ref.Mid())) << pt.label;
     // The reference bracket holds gamma_1 exactly (up to the count); the
     // acceptance tolerance is 1e-9 on top of the bracket width.
@@ -133,10 +133,10 @@ TEST(ComputeRightmostRoots, AgreesWithArgumentPrincipleReference) {
 }
 
 TEST(IsStable, ClassifiesAgainstTheDShapedRegion) {
-  EXPECT_TRUE(IsStable(kPlant, 3.0, 2.0));
-  EXPECT_TRUE(IsStable(kPlant, 5.4, 3.6));
-  EXPECT_FALSE(IsStable(kPlant, 0.5, 1.0));   // p < a: real root > 0
-  EXPECT_FALSE(IsStable(kPlant, 20.0, 1.0));  // beyond the Hopf curve
+  EXPECT_TRUE(IsStable(kTestPlant, 3.0, 2.0));
+  EXPECT_TRUE(IsStable(kTestPlant, 5.4, 3.6));
+  EXPECT_FALSE(IsStable(kTestPlant, 0.5, 1.0));   // p < a: real root > 0
+  EXPECT_FALSE(IsStable(kTestPlant, 20.0, 1.0));  // beyond the Hopf curve
 }
 
 TEST(ComputeRightmostRoots, RejectsBadInput) {
@@ -144,14 +144,14 @@ TEST(ComputeRightmostRoots, RejectsBadInput) {
   EXPECT_THROW(ComputeRightmostRoots({0.7, -1.0}, 3, 2), InvalidInput);
   EXPECT_THROW(ComputeRightmostRoots({NAN, 0.2}, 3, 2), InvalidInput);
   EXPECT_THROW(ComputeRightmostRoots({0.7, INFINITY}, 3, 2), InvalidInput);
-  EXPECT_THROW(ComputeRightmostRoots(kPlant, NAN, 2), InvalidInput);
-  EXPECT_THROW(ComputeRightmostRoots(kPlant, 3, INFINITY), InvalidInput);
+  EXPECT_THROW(ComputeRightmostRoots(kTestPlant, NAN, 2), InvalidInput);
+  EXPECT_THROW(ComputeRightmostRoots(kTestPlant, 3, INFINITY), InvalidInput);
   RootOptions options;
   options.num_roots = 0;
-  EXPECT_THROW(ComputeRightmostRoots(kPlant, 3, 2, options), InvalidInput);
+  EXPECT_THROW(ComputeRightmostRoots(kTestPlant, 3, 2, options), InvalidInput);
   options = RootOptions{};
   options.collocation_intervals = 1000;
-  EXPECT_THROW(ComputeRightmostRoots(kPlant, 3, 2, options), InvalidInput);
+  EXPECT_THROW(ComputeRightmostRoots(kTestPlant, 3, 2, options), InvalidInput);
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("collocation_intervals"), std::string::npos);

@@ -8,26 +8,26 @@
 #include "core/delay/fastest_decay.h"
 #include "core/delay/rightmost_roots.h"
 #include "core/delay/separation_line.h"
+#include "tests/delay/test_plant.h"
 
 namespace balance::delay {
 namespace {
 
-const DelayedPdPlant kPlant{0.7, 0.2};
 
 // The worst case dominates every perturbation in the set (checked directly
 // on a coarse independent sample, including the corners) and is attained.
 TEST(WorstCaseDecayRate, DominatesTheBoxAndIsAttained) {
-  const SensitivityResult s = WorstCaseDecayRate(kPlant, 5.4, 3.6);
-  EXPECT_NEAR(s.gamma_nominal, ComputeRightmostRoots(kPlant, 5.4, 3.6).gamma1,
+  const SensitivityResult s = WorstCaseDecayRate(kTestPlant, 5.4, 3.6);
+  EXPECT_NEAR(s.gamma_nominal, ComputeRightmostRoots(kTestPlant, 5.4, 3.6).gamma1,
               1e-14);
   for (double ep : {-0.1, -0.05, 0.0, 0.037, 0.1})
     for (double ed : {-0.1, -0.023, 0.0, 0.06, 0.1})
       EXPECT_GE(s.gamma_worst + 1e-12,
-                ComputeRightmostRoots(kPlant, 5.4 * (1 + ep), 3.6 * (1 + ed))
+                ComputeRightmostRoots(kTestPlant, 5.4 * (1 + ep), 3.6 * (1 + ed))
                     .gamma1);
   EXPECT_LE(std::fabs(s.eps_p), 0.1 + 1e-15);
   EXPECT_LE(std::fabs(s.eps_d), 0.1 + 1e-15);
-  EXPECT_NEAR(ComputeRightmostRoots(kPlant, 5.4 * (1 + s.eps_p),
+  EXPECT_NEAR(ComputeRightmostRoots(kTestPlant, 5.4 * (1 + s.eps_p),
                                     3.6 * (1 + s.eps_d)).gamma1,
               s.gamma_worst, 1e-14);
 }
@@ -35,21 +35,21 @@ TEST(WorstCaseDecayRate, DominatesTheBoxAndIsAttained) {
 // Fig. 4's message: the fastest point (p*, d*) loses much more decay rate
 // under +-10 % than a point on the upper branch, in both readings.
 TEST(WorstCaseDecayRate, FastestPointIsFragileUpperBranchIsRobust) {
-  const FastestDecayPoint star = ComputeFastestDecayPoint(kPlant);
+  const FastestDecayPoint star = ComputeFastestDecayPoint(kTestPlant);
   const SeparationLinePoint up =
-      SeparationPointAt(kPlant, SeparationBranch::kUpper, 0.87 * star.gamma);
-  const SensitivityResult at_star = WorstCaseDecayRate(kPlant, star.p, star.d);
-  const SensitivityResult at_up = WorstCaseDecayRate(kPlant, up.p, up.d);
+      SeparationPointAt(kTestPlant, SeparationBranch::kUpper, 0.87 * star.gamma);
+  const SensitivityResult at_star = WorstCaseDecayRate(kTestPlant, star.p, star.d);
+  const SensitivityResult at_up = WorstCaseDecayRate(kTestPlant, up.p, up.d);
   EXPECT_GT(at_star.gamma_worst - at_star.gamma_nominal,
             1.5 * (at_up.gamma_worst - at_up.gamma_nominal));
   SensitivityOptions separate;
   separate.set = PerturbationSet::kSeparate;
-  const SensitivityResult axes = WorstCaseDecayRate(kPlant, star.p, star.d, separate);
+  const SensitivityResult axes = WorstCaseDecayRate(kTestPlant, star.p, star.d, separate);
   EXPECT_LE(axes.gamma_worst, at_star.gamma_worst + 1e-12);  // subset of box
   EXPECT_TRUE(axes.eps_p == 0.0 || axes.eps_d == 0.0);
   const auto line_star =
-      WorstCaseAlongSeparationLine(kPlant, star.p, star.d, GainAxis::kD);
-  const auto line_up = WorstCaseAlongSeparationLine(kPlant, up.p, up.d, GainAxis::kD);
+      WorstCaseAlongSeparationLine(kTestPlant, star.p, star.d, GainAxis::kD);
+  const auto line_up = WorstCaseAlongSeparationLine(kTestPlant, up.p, up.d, GainAxis::kD);
   EXPECT_GT(line_star.gamma_worst - star.gamma,
             3.0 * (line_up.gamma_worst - up.gamma));
 }
@@ -58,12 +58,12 @@ TEST(WorstCaseDecayRate, FastestPointIsFragileUpperBranchIsRobust) {
 // is the end of a branch), and it is a real point of the line (gamma_1 there
 // equals the reported gamma).
 TEST(WorstCaseAlongSeparationLine, WorstPointIsOnTheWindowEdge) {
-  const FastestDecayPoint star = ComputeFastestDecayPoint(kPlant);
-  const auto w = WorstCaseAlongSeparationLine(kPlant, star.p, star.d, GainAxis::kD);
+  const FastestDecayPoint star = ComputeFastestDecayPoint(kTestPlant);
+  const auto w = WorstCaseAlongSeparationLine(kTestPlant, star.p, star.d, GainAxis::kD);
   EXPECT_NEAR(std::fabs(w.d / star.d - 1.0), 0.1, 1e-9);
-  const RightmostRoots r = ComputeRightmostRoots(kPlant, w.p, w.d);
+  const RightmostRoots r = ComputeRightmostRoots(kTestPlant, w.p, w.d);
   EXPECT_NEAR(r.gamma1, w.gamma_worst, 1e-6);  // double root: sqrt(rounding)
-  EXPECT_THROW(WorstCaseAlongSeparationLine(kPlant, 100.0, 100.0, GainAxis::kBoth),
+  EXPECT_THROW(WorstCaseAlongSeparationLine(kTestPlant, 100.0, 100.0, GainAxis::kBoth),
                InvalidInput);
 }
 
@@ -96,11 +96,11 @@ TEST(WorstCaseAlongSeparationLine, ReproducesFigure4Subject9) {
 TEST(WorstCaseDecayRate, RejectsBadInput) {
   SensitivityOptions o;
   o.relative_perturbation = 0.0;
-  EXPECT_THROW(WorstCaseDecayRate(kPlant, 3, 2, o), InvalidInput);
+  EXPECT_THROW(WorstCaseDecayRate(kTestPlant, 3, 2, o), InvalidInput);
   o = SensitivityOptions{};
   o.samples = 2;
-  EXPECT_THROW(WorstCaseDecayRate(kPlant, 3, 2, o), InvalidInput);
-  EXPECT_THROW(WorstCaseDecayRate(kPlant, NAN, 2), InvalidInput);
+  EXPECT_THROW(WorstCaseDecayRate(kTestPlant, 3, 2, o), InvalidInput);
+  EXPECT_THROW(WorstCaseDecayRate(kTestPlant, NAN, 2), InvalidInput);
   EXPECT_STREQ(ToString(PerturbationSet::kBox), "box");
   EXPECT_STREQ(ToString(PerturbationSet::kSeparate), "separate");
 }

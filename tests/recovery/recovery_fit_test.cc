@@ -17,7 +17,7 @@ using testing::MakeSyntheticRecovery;
 using testing::SubjectA;
 using testing::SyntheticTrial;
 
-struct Case {
+struct TrialCase {
   double tau, p, d, mass, height;
 };
 
@@ -29,10 +29,10 @@ struct Case {
 // of eq. (11) is nearly flat and theta'' noise dominates). Here the cases
 // run noise-free (the residual is then the differentiator error only) and
 // with a posture offset that the calibration must remove.
-class AcceptanceFit : public ::testing::TestWithParam<Case> {};
+class AcceptanceFit : public ::testing::TestWithParam<TrialCase> {};
 
 TEST_P(AcceptanceFit, RecoversDelayAndGainsNoiseFree) {
-  const Case c = GetParam();
+  const TrialCase c = GetParam();
   SyntheticTrial trial;
   trial.a = SubjectA(c.mass, c.height);
   trial.tau = c.tau;
@@ -78,9 +78,9 @@ TEST(RecoveryFitTest, NoiseCompensationReducesDelayBias) {
 
 INSTANTIATE_TEST_SUITE_P(
     PaperMeans, AcceptanceFit,
-    ::testing::Values(Case{0.10, 5.4, 3.6, 95, 1.92}, Case{0.15, 5.4, 3.6, 77, 1.76},
-                      Case{0.20, 5.4, 3.6, 50, 1.61}, Case{0.10, 4.8, 3.2, 62, 1.84},
-                      Case{0.15, 6.0, 3.9, 83, 1.78}, Case{0.20, 5.0, 3.4, 70, 1.73}));
+    ::testing::Values(TrialCase{0.10, 5.4, 3.6, 95, 1.92}, TrialCase{0.15, 5.4, 3.6, 77, 1.76},
+                      TrialCase{0.20, 5.4, 3.6, 50, 1.61}, TrialCase{0.10, 4.8, 3.2, 62, 1.84},
+                      TrialCase{0.15, 6.0, 3.9, 83, 1.78}, TrialCase{0.20, 5.0, 3.4, 70, 1.73}));
 
 // An off-grid delay: the grid sweep is limited to its 5 ms step; the Ceres
 // refinement moves tau off the grid and lowers eq. (11). Noise-free, so the

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/strategy/delay_margin.h"
 #include "core/strategy/delay_spectrum.h"
@@ -16,7 +17,6 @@
 namespace balance::strategy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Closed form from the Appendix B structure: in p = W^-1 theta the delayed
 // loop splits into s^2 + (sqrt(2t) s + t) e^{-s tau} = 0 per eigenvalue t of
@@ -92,7 +92,7 @@ TEST(DelayMargin, SpectralDiscretizationConfirmsTheCrossing) {
 // |z''|max, the hip strategy (larger mu) tolerates the longer delay.
 TEST(DelayMargin, FallsWithPeakAccelerationAndGrowsWithMu) {
   const StrategySpace space = MakeStrategySpace();
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   for (double zdd : {0.25, 1.0, 4.0}) {
     double previous = 0.0;
     for (double mu : {0.98, 0.99, 0.997}) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/strategy/fit.h"
 #include "core/strategy/response.h"
@@ -15,7 +16,6 @@
 namespace balance::strategy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Case {
   double mu, sigma;
@@ -28,16 +28,16 @@ Eigen::VectorXd RecordingTimes() { return Eigen::VectorXd::LinSpaced(300, 0.01, 
 TEST(FitObjective, RecoversKnownParametersFromNoiseFreeTrajectories) {
   const StrategySpace space = MakeStrategySpace();
   const Eigen::VectorXd t = RecordingTimes();
-  for (const Case& c : {Case{0.98, 0.8, {4.0 * kDeg, 6.0 * kDeg}},
-                        Case{0.997, 2.4, {8.0 * kDeg, 15.0 * kDeg}},
-                        Case{0.99, 1.3, {6.0 * kDeg, -3.0 * kDeg}}}) {
+  for (const Case& c : {Case{0.98, 0.8, {4.0 * kDegree, 6.0 * kDegree}},
+                        Case{0.997, 2.4, {8.0 * kDegree, 15.0 * kDegree}},
+                        Case{0.99, 1.3, {6.0 * kDegree, -3.0 * kDegree}}}) {
     const Eigen::MatrixXd angles = SimulateAngles(space, c.mu, c.sigma, t, c.theta0);
     const FitSummary fit = FitObjectiveParameters(space, t, angles, c.theta0);
     EXPECT_NEAR(fit.mu, c.mu, 0.01 * c.mu) << fit.BriefReport();
     EXPECT_NEAR(fit.sigma, c.sigma, 0.01 * c.sigma) << fit.BriefReport();
     // Much tighter in practice; also 1 - mu, the sensitive coordinate.
     EXPECT_NEAR(1.0 - fit.mu, 1.0 - c.mu, 0.01 * (1.0 - c.mu)) << fit.BriefReport();
-    EXPECT_LT(fit.residual_rms, 1e-6 * kDeg);  // exact data: ~machine precision
+    EXPECT_LT(fit.residual_rms, 1e-6 * kDegree);  // exact data: ~machine precision
     EXPECT_TRUE(fit.converged) << fit.termination;
   }
 }
@@ -50,15 +50,15 @@ TEST(FitObjective, RecoversParametersWithinFivePercentUnderNoise) {
   const StrategySpace space = MakeStrategySpace();
   const Eigen::VectorXd t = RecordingTimes();
   std::mt19937 rng(2024);
-  std::normal_distribution<double> noise(0.0, 0.1 * kDeg);
-  for (const Case& c : {Case{0.98, 0.8, {4.0 * kDeg, 6.0 * kDeg}},
-                        Case{0.997, 2.4, {8.0 * kDeg, 15.0 * kDeg}}}) {
+  std::normal_distribution<double> noise(0.0, 0.1 * kDegree);
+  for (const Case& c : {Case{0.98, 0.8, {4.0 * kDegree, 6.0 * kDegree}},
+                        Case{0.997, 2.4, {8.0 * kDegree, 15.0 * kDegree}}}) {
     Eigen::MatrixXd angles = SimulateAngles(space, c.mu, c.sigma, t, c.theta0);
     angles = angles.unaryExpr([&](double v) { return v + noise(rng); });
     const FitSummary fit = FitObjectiveParameters(space, t, angles, c.theta0);
     EXPECT_NEAR(fit.mu, c.mu, 0.05 * c.mu) << fit.BriefReport();
     EXPECT_NEAR(fit.sigma, c.sigma, 0.05 * c.sigma) << fit.BriefReport();
-    EXPECT_NEAR(fit.residual_rms, 0.1 * kDeg, 0.01 * kDeg) << fit.BriefReport();
+    EXPECT_NEAR(fit.residual_rms, 0.1 * kDegree, 0.01 * kDegree) << fit.BriefReport();
     std::cout << "noisy fit: " << fit.BriefReport() << "  1-mu rel err "
               << std::abs((1.0 - fit.mu) - (1.0 - c.mu)) / (1.0 - c.mu) << "\n";
   }
@@ -66,7 +66,7 @@ TEST(FitObjective, RecoversParametersWithinFivePercentUnderNoise) {
 
 TEST(FitObjective, SimulatedAnglesAreTheResponseStates) {
   const StrategySpace space = MakeStrategySpace();
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   const StrategyGains g = ComputeStrategyGains(space, 0.99, 1.5);
   ResponseOptions options;
   options.duration = 1.0;

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/control/lqr.h"
 #include "core/strategy/gains.h"
@@ -14,7 +15,6 @@
 namespace balance::strategy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Acceptance: K_r(sigma) = [sigma K1, sqrt(sigma) K2] to 1e-9 relative for
 // sigma in {0.5, 1, 2.4} and mu in {0.98, 0.99, 0.997}. K_r is one CARE
@@ -79,7 +79,7 @@ TEST(StrategyGains, ClosedLoopPolesHaveDampingOneOverSqrtTwo) {
 // 20), and every gain element grows in magnitude with it.
 TEST(StrategyGains, GainsGrowWithPeakComAcceleration) {
   const StrategySpace space = MakeStrategySpace();
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   for (double mu : {0.98, 0.99, 0.997}) {
     Matrix24 previous = Matrix24::Zero();
     for (double zdd : {0.25, 0.5, 1.0, 2.0, 4.0}) {
@@ -100,7 +100,7 @@ TEST(StrategyGains, GainsGrowWithPeakComAcceleration) {
 TEST(StrategyGains, LargerMuShiftsTowardHipStrategyWithLessGain) {
   const StrategySpace space = MakeStrategySpace();
   for (const Eigen::Vector2d& theta0 :
-       {Eigen::Vector2d(5.0 * kDeg, 10.0 * kDeg), Eigen::Vector2d(8.0 * kDeg, -4.0 * kDeg)}) {
+       {Eigen::Vector2d(5.0 * kDegree, 10.0 * kDegree), Eigen::Vector2d(8.0 * kDegree, -4.0 * kDegree)}) {
     for (double zdd : {0.5, 2.0}) {
       double previous_share = -1.0, previous_norm = INFINITY;
       for (double mu : {0.98, 0.99, 0.997}) {

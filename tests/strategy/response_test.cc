@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/strategy/gains.h"
 #include "core/strategy/response.h"
@@ -14,7 +15,6 @@
 namespace balance::strategy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector2d kCcm = ObjectiveOptions{}.c_cm;
 
 Eigen::Vector4d Rk4Step(const Eigen::Matrix4d& A, const Eigen::Vector4d& x, double h) {
@@ -29,7 +29,7 @@ Eigen::Vector4d Rk4Step(const Eigen::Matrix4d& A, const Eigen::Vector4d& x, doub
 TEST(Response, MatchesIndependentRungeKuttaIntegration) {
   const StrategySpace space = MakeStrategySpace();
   const StrategyGains g = ComputeStrategyGains(space, 0.99, 1.5);
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   ResponseOptions options;
   options.duration = 3.0;
   const Response r = SimulateResponse(space, g.K_r, theta0, kCcm, options);
@@ -53,7 +53,7 @@ TEST(Response, PeakComAccelerationIsEquation20AtReleaseTime) {
   const StrategySpace space = MakeStrategySpace();
   for (double mu : {0.98, 0.99, 0.997}) {
     for (const Eigen::Vector2d& theta0 :
-         {Eigen::Vector2d(5.0 * kDeg, 10.0 * kDeg), Eigen::Vector2d(3.0 * kDeg, 0.0)}) {
+         {Eigen::Vector2d(5.0 * kDegree, 10.0 * kDegree), Eigen::Vector2d(3.0 * kDegree, 0.0)}) {
       const StrategyGains g = ComputeStrategyGains(space, mu, 2.4);
       const double peak = PeakComAcceleration(space, g, theta0, kCcm);
       const Response r = SimulateResponse(space, g.K_r, theta0, kCcm);
@@ -70,7 +70,7 @@ TEST(Response, PeakComAccelerationIsEquation20AtReleaseTime) {
 // tolerance 1e-14 s; 1e-10 relative leaves room for expm rounding).
 TEST(Response, SettlingTimeScalesAsOneOverSqrtSigma) {
   const StrategySpace space = MakeStrategySpace();
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   for (double mu : {0.98, 0.997}) {
     const double t1 = SimulateResponse(space, ComputeStrategyGains(space, mu, 1.0).K_r, theta0, kCcm)
                           .settling_time;
@@ -89,7 +89,7 @@ TEST(Response, SettlingTimeScalesAsOneOverSqrtSigma) {
 TEST(Response, SettlingTimeIsTheLastThresholdCrossing) {
   const StrategySpace space = MakeStrategySpace();
   const StrategyGains g = ComputeStrategyGains(space, 0.99, 1.0);
-  const Eigen::Vector2d theta0(5.0 * kDeg, 10.0 * kDeg);
+  const Eigen::Vector2d theta0(5.0 * kDegree, 10.0 * kDegree);
   for (SettlingSignal signal : {SettlingSignal::kCenterOfMass, SettlingSignal::kJointAngles}) {
     ResponseOptions options;
     options.time_step = 0.001;
@@ -118,7 +118,7 @@ TEST(Response, SettlingTimeIsTheLastThresholdCrossing) {
 TEST(Response, SettlingTimeNearlyInvariantWithMuForFixedPeakAcceleration) {
   const StrategySpace space = MakeStrategySpace();
   for (const Eigen::Vector2d& theta0 :
-       {Eigen::Vector2d(5.0 * kDeg, 10.0 * kDeg), Eigen::Vector2d(6.0 * kDeg, 2.0 * kDeg)}) {
+       {Eigen::Vector2d(5.0 * kDegree, 10.0 * kDegree), Eigen::Vector2d(6.0 * kDegree, 2.0 * kDegree)}) {
     for (double zdd : {0.5, 2.0}) {
       double lo = INFINITY, hi = 0.0, lo_angles = INFINITY, hi_angles = 0.0;
       for (double mu : {0.98, 0.99, 0.997}) {
@@ -134,7 +134,7 @@ TEST(Response, SettlingTimeNearlyInvariantWithMuForFixedPeakAcceleration) {
         hi_angles = std::max(hi_angles, ts_angles);
       }
       EXPECT_LT(hi / lo, 1.15) << "zdd=" << zdd << " theta0=" << theta0.transpose();
-      std::cout << "theta0=" << theta0.transpose() / kDeg << " zdd=" << zdd
+      std::cout << "theta0=" << theta0.transpose() / kDegree << " zdd=" << zdd
                 << " COM settling spread " << hi / lo << ", joint-angle spread "
                 << hi_angles / lo_angles << "\n";
     }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/control/lyapunov.h"
 #include "core/strategy/estimator.h"
@@ -23,7 +24,6 @@ namespace {
 
 using testing::MakeThreeLinkModel;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 
 // Independent check of eq. (13): simulate the full 6-state model (11) under
@@ -36,7 +36,7 @@ TEST(JointTorques, FullModelUnderTorquesReproducesReducedLoopWithStraightKnee) {
   const Matrix36 G = JointTorqueFeedback(model, space, g.K_r);
   const Matrix6 A_full = model.A_m - model.B_m * G;
   const Eigen::Matrix4d A_reduced = space.A_r - space.B_r * g.K_r;
-  Eigen::Vector4d x_r0(5.0 * kDeg, 10.0 * kDeg, 0.0, 0.0);
+  Eigen::Vector4d x_r0(5.0 * kDegree, 10.0 * kDegree, 0.0, 0.0);
   for (double t : {0.1, 0.5, 1.0, 2.0}) {
     const Vector6 x_m = (A_full * t).exp() * ExpandStateWithKnee(x_r0);
     const Eigen::Vector4d x_r = (A_reduced * t).exp() * x_r0;
