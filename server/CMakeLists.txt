@@ -10,6 +10,7 @@ endif()
 find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 
 # Service layer: the method table and one adapter per core module.
 add_library(bid_server_service STATIC
@@ -35,6 +36,7 @@ target_link_libraries(bid_server_service PUBLIC
 add_library(bid_server_transport STATIC
   transport/access_log.cc
   transport/auth.cc
+  transport/connection_watch.cc
   transport/metrics.cc
   transport/json_reference.cc
   transport/json_fast.cc
@@ -47,7 +49,7 @@ target_link_libraries(bid_server_transport PUBLIC
   OpenSSL::SSL nlohmann_json::nlohmann_json gRPC::grpc++ gRPC::grpc++_reflection)
 
 add_library(bid_server_app STATIC app/config.cc app/server_app.cc)
-target_link_libraries(bid_server_app PUBLIC bid_server_transport)
+target_link_libraries(bid_server_app PUBLIC bid_server_transport PRIVATE CLI11::CLI11)
 
 add_executable(balance-id-server app/main.cc)
 target_link_libraries(balance-id-server PRIVATE bid_server_app)

@@ -1,72 +1,81 @@
 #include "server/app/config.h"
 
+#include <CLI/CLI.hpp>
+
 #include <cctype>
-#include <cstdlib>
+#include <charconv>
 #include <functional>
-#include <map>
 #include <vector>
 
 namespace balance::server {
 namespace {
 
+// One flag: its name, help line (default in brackets) and how it binds to
+// its ServerConfig field in a CLI::App.
 struct Flag {
   const char* name;
   const char* help;
   bool is_bool;
-  std::function<bool(const std::string&, ServerConfig*)> set;
+  std::function<CLI::Option*(CLI::App&, const std::string&, ServerConfig*)> bind;
 };
 
-bool ParseInt(const std::string& s, int64_t* out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (*end != '\0') return false;
-  *out = v;
-  return true;
-}
-
-bool ParseBool(const std::string& s, bool* out) {
-  if (s == "" || s == "1" || s == "true" || s == "yes" || s == "on") { *out = true; return true; }
-  if (s == "0" || s == "false" || s == "no" || s == "off") { *out = false; return true; }
-  return false;
+// strtoll, which CLI11 converts with, also takes " 12", "+12", "0x1f" and
+// "010" (octal 8); a flag value is plain decimal digits with an optional
+// minus sign and nothing else.
+const CLI::Validator& DecimalInteger() {
+  static const CLI::Validator v(
+      [](const std::string& s) -> std::string {
+        const size_t first = !s.empty() && s[0] == '-' ? 1 : 0;
+        if (s.size() == first) return "must be a whole number, got '" + s + "'";
+        for (size_t i = first; i < s.size(); ++i) {
+          if (!std::isdigit(static_cast<unsigned char>(s[i]))) {
+            return "must be a whole number (decimal digits only), got '" + s + "'";
+          }
+        }
+        return "";
+      },
+      "INT");
+  return v;
 }
 
 template <class T>
-std::function<bool(const std::string&, ServerConfig*)> IntSetter(T ServerConfig::*field) {
-  return [field](const std::string& v, ServerConfig* c) {
-    int64_t x;
-    if (!ParseInt(v, &x)) return false;
-    c->*field = static_cast<T>(x);
-    return true;
+auto Integer(T ServerConfig::*field) {
+  return [field](CLI::App& app, const std::string& name, ServerConfig* c) {
+    return app.add_option(name, c->*field)->check(DecimalInteger());
   };
 }
 
-std::function<bool(const std::string&, ServerConfig*)> StrSetter(std::string ServerConfig::*field) {
-  return [field](const std::string& v, ServerConfig* c) { c->*field = v; return true; };
+auto Text(std::string ServerConfig::*field) {
+  return [field](CLI::App& app, const std::string& name, ServerConfig* c) {
+    return app.add_option(name, c->*field);
+  };
 }
 
-std::function<bool(const std::string&, ServerConfig*)> BoolSetter(bool ServerConfig::*field) {
-  return [field](const std::string& v, ServerConfig* c) { return ParseBool(v, &(c->*field)); };
+auto Boolean(bool ServerConfig::*field) {
+  return [field](CLI::App& app, const std::string& name, ServerConfig* c) {
+    return app.add_flag(name, c->*field);
+  };
 }
 
 const std::vector<Flag>& Flags() {
+  using C = ServerConfig;
   static const std::vector<Flag> flags = {
-      {"rest-addr", "REST listen address host:port (port 0 = any) [127.0.0.1:8080]", false, StrSetter(&ServerConfig::rest_addr)},
-      {"grpc-addr", "gRPC listen address host:port (port 0 = any) [127.0.0.1:50051]", false, StrSetter(&ServerConfig::grpc_addr)},
-      {"cache", "SQLite result cache file; parent dir is created [./var/balance-id.sqlite]", false, StrSetter(&ServerConfig::cache_path)},
-      {"no-cache", "disable the result cache", true, BoolSetter(&ServerConfig::no_cache)},
-      {"cache-max-mb", "cache size cap in MiB, LRU eviction [256]", false, IntSetter(&ServerConfig::cache_max_mb)},
-      {"cache-ttl-seconds", "cache entry lifetime, 0 = forever [0]", false, IntSetter(&ServerConfig::cache_ttl_seconds)},
-      {"max-body-mb", "largest request (REST body and gRPC message) in MiB [64]", false, IntSetter(&ServerConfig::max_body_mb)},
-      {"threads", "REST worker threads, 0 = max(32, 4 x cores) [0]", false, IntSetter(&ServerConfig::threads)},
-      {"max-concurrent", "computations at once; more queue (8x) then get RESOURCE_EXHAUSTED/429, 0 = cores [0]", false, IntSetter(&ServerConfig::max_concurrent)},
-      {"token-file", "file holding the bearer token; enables auth on both transports", false, StrSetter(&ServerConfig::token_file)},
-      {"tls-cert", "PEM certificate chain; with --tls-key enables TLS on both transports", false, StrSetter(&ServerConfig::tls_cert)},
-      {"tls-key", "PEM private key", false, StrSetter(&ServerConfig::tls_key)},
-      {"auth-exempt-health", "serve /healthz, /readyz, /metrics without a token [true]", true, BoolSetter(&ServerConfig::auth_exempt_health)},
-      {"grace-seconds", "on SIGTERM/SIGINT: time to finish in-flight calls [10]", false, IntSetter(&ServerConfig::grace_seconds)},
-      {"access-log", "one stderr line per request (no bodies, no ids) [true]", true, BoolSetter(&ServerConfig::access_log)},
-      {"ports-file", "write {\"rest\":port,\"grpc\":port} here once listening", false, StrSetter(&ServerConfig::ports_file)},
+      {"rest-addr", "REST listen address host:port (port 0 = any) [127.0.0.1:8080]", false, Text(&C::rest_addr)},
+      {"grpc-addr", "gRPC listen address host:port (port 0 = any) [127.0.0.1:50051]", false, Text(&C::grpc_addr)},
+      {"cache", "SQLite result cache file; parent dir is created [./var/balance-id.sqlite]", false, Text(&C::cache_path)},
+      {"no-cache", "disable the result cache", true, Boolean(&C::no_cache)},
+      {"cache-max-mb", "cache size cap in MiB, LRU eviction [256]", false, Integer(&C::cache_max_mb)},
+      {"cache-ttl-seconds", "cache entry lifetime, 0 = forever [0]", false, Integer(&C::cache_ttl_seconds)},
+      {"max-body-mb", "largest request (REST body and gRPC message) in MiB [64]", false, Integer(&C::max_body_mb)},
+      {"threads", "REST worker threads, 0 = max(32, 4 x cores) [0]", false, Integer(&C::threads)},
+      {"max-concurrent", "computations at once; more queue (8x) then get RESOURCE_EXHAUSTED/429, 0 = cores [0]", false, Integer(&C::max_concurrent)},
+      {"token-file", "file holding the bearer token; enables auth on both transports", false, Text(&C::token_file)},
+      {"tls-cert", "PEM certificate chain; with --tls-key enables TLS on both transports", false, Text(&C::tls_cert)},
+      {"tls-key", "PEM private key", false, Text(&C::tls_key)},
+      {"auth-exempt-health", "serve /healthz, /readyz, /metrics without a token [true]", true, Boolean(&C::auth_exempt_health)},
+      {"grace-seconds", "on SIGTERM/SIGINT: time to finish in-flight calls [10]", false, Integer(&C::grace_seconds)},
+      {"access-log", "one stderr line per request (no bodies, no ids) [true]", true, Boolean(&C::access_log)},
+      {"ports-file", "write {\"rest\":port,\"grpc\":port} here once listening", false, Text(&C::ports_file)},
   };
   return flags;
 }
@@ -75,6 +84,19 @@ std::string EnvName(const std::string& flag) {
   std::string env = "BALANCE_ID_";
   for (char c : flag) env.push_back(c == '-' ? '_' : static_cast<char>(std::toupper(c)));
   return env;
+}
+
+// "host:port" with a non-empty host (IPv6 as [addr]) and a port of decimal
+// digits in 0..65535.
+bool IsHostPort(const std::string& address) {
+  const size_t colon = address.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  const char* first = address.data() + colon + 1;
+  const char* last = address.data() + address.size();
+  int port = -1;
+  const auto [end, ec] = std::from_chars(first, last, port);
+  return first != last && ec == std::errc() && end == last && port >= 0 && port <= 65535 &&
+         std::isdigit(static_cast<unsigned char>(*first));
 }
 
 }  // namespace
@@ -96,60 +118,35 @@ std::string ConfigHelp() {
 bool ParseConfig(int argc, char** argv, ServerConfig* config, bool* help,
                  std::string* error) {
   *help = false;
+  CLI::App app("balance-id-server");
+  app.set_help_flag();  // --help prints ConfigHelp(), not CLI11's layout
+  app.add_flag("--help,-h", *help);
+  app.allow_extras(false);
   for (const Flag& f : Flags()) {
-    if (const char* v = std::getenv(EnvName(f.name).c_str())) {
-      if (!f.set(v, config)) {
-        *error = "environment " + EnvName(f.name) + ": invalid value";
-        return false;
-      }
-    }
+    f.bind(app, std::string("--") + f.name, config)->envname(EnvName(f.name));
   }
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      *help = true;
-      return true;
-    }
-    if (arg.rfind("--", 0) != 0) {
-      *error = "unexpected argument '" + arg + "' (see --help)";
-      return false;
-    }
-    std::string name = arg.substr(2), value;
-    bool has_value = false;
-    if (size_t eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
-    const Flag* flag = nullptr;
-    for (const Flag& f : Flags()) {
-      if (name == f.name) flag = &f;
-    }
-    if (flag == nullptr) {
-      *error = "unknown flag --" + name + " (see --help)";
-      return false;
-    }
-    if (!has_value && !flag->is_bool) {
-      if (i + 1 >= argc) {
-        *error = "--" + name + " needs a value";
-        return false;
-      }
-      value = argv[++i];
-    }
-    if (!flag->set(value, config)) {
-      *error = "--" + name + ": invalid value '" + value + "'";
-      return false;
-    }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    *error = std::string(e.what()) + " (see --help)";
+    return false;
   }
+  if (*help) return true;
   return config->IsValid(error);
 }
 
 bool ServerConfig::IsValid(std::string* error) const {
   auto fail = [error](const std::string& m) { *error = m; return false; };
-  if (rest_addr.find(':') == std::string::npos) return fail("--rest-addr must be host:port");
-  if (grpc_addr.find(':') == std::string::npos) return fail("--grpc-addr must be host:port");
+  if (!IsHostPort(rest_addr)) {
+    return fail("--rest-addr must be host:port with a port in 0..65535, got '" + rest_addr + "'");
+  }
+  if (!IsHostPort(grpc_addr)) {
+    return fail("--grpc-addr must be host:port with a port in 0..65535, got '" + grpc_addr + "'");
+  }
   if (max_body_mb < 1 || max_body_mb > 1024) return fail("--max-body-mb must be in [1, 1024]");
-  if (cache_max_mb < 1) return fail("--cache-max-mb must be >= 1");
+  if (cache_max_mb < 1 || cache_max_mb > (int64_t{1} << 20)) {
+    return fail("--cache-max-mb must be in [1, 1048576]");
+  }
   if (cache_ttl_seconds < 0) return fail("--cache-ttl-seconds must be >= 0");
   if (threads < 0 || threads > 1024) return fail("--threads must be in [0, 1024]");
   if (max_concurrent < 0 || max_concurrent > 1024) return fail("--max-concurrent must be in [0, 1024]");
