@@ -1,7 +1,9 @@
 #include "core/delay/decay_rate_grid.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "core/common/check.h"
@@ -39,11 +41,17 @@ using C = std::complex<double>;
 void SolveRows(const DelayedPdPlant& plant,
                const Eigen::Ref<const Eigen::VectorXd>& p_values,
                const Eigen::Ref<const Eigen::VectorXd>& d_values,
-               const RootOptions& options, int row_begin, int row_end,
-               DecayRateGrid* grid, int* uncertified, int* cold) {
+               const DecayRateGridOptions& grid_options, int row_begin, int row_end,
+               DecayRateGrid* grid, int* uncertified, int* cold, std::atomic<bool>* stopped) {
+  const RootOptions& options = grid_options.roots;
   const double tau = plant.tau;
   std::vector<C> row_start;  // roots at the first point of the previous row
   for (int i = row_begin; i < row_end; ++i) {
+    if (stopped->load(std::memory_order_relaxed) ||
+        (grid_options.should_stop && grid_options.should_stop())) {
+      stopped->store(true, std::memory_order_relaxed);
+      return;
+    }
     std::vector<C> previous = row_start;
     for (int j = 0; j < p_values.size(); ++j) {
       const DimensionlessCoefficients k =
@@ -84,16 +92,18 @@ DecayRateGrid ComputeDecayRateGrid(
   grid.p_values = p_values;
   grid.d_values = d_values;
   const int rows = static_cast<int>(d_values.size());
-  grid.gamma1.resize(rows, p_values.size());
-  grid.omega1.resize(rows, p_values.size());
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  grid.gamma1.setConstant(rows, p_values.size(), kNaN);
+  grid.omega1.setConstant(rows, p_values.size(), kNaN);
+  std::atomic<bool> stopped{false};
   const int threads = std::min(options.threads, rows);
   std::vector<int> uncertified(threads, 0), cold(threads, 0);
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t) {
     const int begin = rows * t / threads, end = rows * (t + 1) / threads;
     auto work = [&, t, begin, end] {
-      SolveRows(plant, p_values, d_values, options.roots, begin, end, &grid,
-                &uncertified[t], &cold[t]);
+      SolveRows(plant, p_values, d_values, options, begin, end, &grid, &uncertified[t],
+                &cold[t], &stopped);
     };
     if (threads == 1) work(); else workers.emplace_back(work);
   }
@@ -102,6 +112,7 @@ DecayRateGrid ComputeDecayRateGrid(
     grid.uncertified += uncertified[t];
     grid.cold_starts += cold[t];
   }
+  grid.stopped = stopped.load();
   return grid;
 }
 

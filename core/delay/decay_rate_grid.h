@@ -2,6 +2,7 @@
 // Fig. 3) and its contour lines, e.g. gamma_1 = 0, gamma*/3, 2 gamma*/3.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct DecayRateGridOptions {
   }();
   /// Worker threads (rows are split between them). Range [1, 64].
   int threads = 1;
+  /// Polled before each row (by every worker thread, so it must be
+  /// thread-safe); when it returns true the
+  /// grid stops early and DecayRateGrid::stopped is set. Empty = never
+  /// stop. Lets a caller end work nobody waits for (a deadline, a client
+  /// gone) without the core knowing why.
+  std::function<bool()> should_stop;
   bool IsValid(std::string* error) const;
 };
 
@@ -34,6 +41,8 @@ struct DecayRateGrid {
   Eigen::MatrixXd omega1;
   int uncertified = 0;  ///< points whose certificate failed (expected 0)
   int cold_starts = 0;  ///< points that needed the collocation eigenproblem
+  /// should_stop returned true: rows not reached hold NaN.
+  bool stopped = false;
 };
 
 /// Each point is warm-started from its left neighbour's roots (the first of

@@ -156,7 +156,10 @@ Status Compute(const AnalyzeDelayStabilityRequest& r, AnalyzeDelayStabilityRespo
     const auto& g = r.grid();
     const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(g.p_count(), g.p_min_per_s2(), g.p_max_per_s2());
     const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(g.d_count(), g.d_min_per_s(), g.d_max_per_s());
-    const dl::DecayRateGrid grid = dl::ComputeDecayRateGrid(plant, p, d);
+    dl::DecayRateGridOptions go;
+    go.should_stop = [&ctx] { return ctx.IsCancelled(); };  // polled per row
+    const dl::DecayRateGrid grid = dl::ComputeDecayRateGrid(plant, p, d, go);
+    if (grid.stopped) return Status(Code::kCancelled, "cancelled");
     FromEigen(grid.gamma1, out->mutable_gamma1_grid());
     if (grid.uncertified > 0) {
       out->mutable_metadata()->add_warnings(

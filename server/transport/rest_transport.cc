@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 
+#include "server/transport/connection_watch.h"
 #include "server/transport/json_codec.h"
 #include "server/transport/openapi.h"
 
@@ -104,7 +105,10 @@ void ServeUnary(TransportContext* ctx, const MethodSpec& m,
                          res, 415);
     }
   }
-  CallContext call{nullptr, t_state.request_id};
+  // Long computations poll this, so a client that hangs up stops its work.
+  auto watch = std::make_shared<ConnectionWatch>(req.local_addr, req.local_port,
+                                                 req.remote_addr, req.remote_port);
+  CallContext call{[watch] { return watch->PeerGone(); }, t_state.request_id};
   CallOutcome outcome;
   Status s = ctx->service->Call(m, request.get(), response.get(), call, &outcome);
   t_state.cache = CacheHeader(outcome.cache);
