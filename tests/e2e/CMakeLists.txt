@@ -43,6 +43,11 @@ bid_add_gtest(server_e2e_test
     strategy_e2e_test.cc
     cache_faults_e2e_test.cc
     core_errors_e2e_test.cc
+    raw_clients.cc
+    bad_input_cases.cc
+    bad_input_corpus_test.cc
+    config_flags_test.cc
+    cancellation_e2e_test.cc
     ${health_srcs}
     ${reflection_dir}/reflection.pb.h
   # bid_recovery / bid_strategy directly: the tests simulate recoveries and
