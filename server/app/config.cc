@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <functional>
@@ -20,11 +21,12 @@ struct Flag {
 };
 
 // strtoll, which CLI11 converts with, also takes " 12", "+12", "0x1f" and
-// "010" (octal 8); a flag value is plain decimal digits with an optional
-// minus sign and nothing else.
+// "010" (octal 8). A flag value is decimal digits with an optional minus
+// sign and nothing else; leading zeros are dropped before the conversion,
+// so "010" is ten.
 const CLI::Validator& DecimalInteger() {
   static const CLI::Validator v(
-      [](const std::string& s) -> std::string {
+      [](std::string& s) -> std::string {
         const size_t first = !s.empty() && s[0] == '-' ? 1 : 0;
         if (s.size() == first) return "must be a whole number, got '" + s + "'";
         for (size_t i = first; i < s.size(); ++i) {
@@ -32,6 +34,8 @@ const CLI::Validator& DecimalInteger() {
             return "must be a whole number (decimal digits only), got '" + s + "'";
           }
         }
+        const size_t zeros = std::min(s.find_first_not_of('0', first), s.size() - 1) - first;
+        s.erase(first, zeros);
         return "";
       },
       "INT");
@@ -41,7 +45,7 @@ const CLI::Validator& DecimalInteger() {
 template <class T>
 auto Integer(T ServerConfig::*field) {
   return [field](CLI::App& app, const std::string& name, ServerConfig* c) {
-    return app.add_option(name, c->*field)->check(DecimalInteger());
+    return app.add_option(name, c->*field)->transform(DecimalInteger());
   };
 }
 

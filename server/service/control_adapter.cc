@@ -164,11 +164,13 @@ Status NormalizeSimulate(SimulateTrialsRequest* r, const ServiceLimits& limits) 
   // The scalar simulator has no time step, so its period is checked here.
   if (r->has_scalar()) CheckPositive(r->sample_period_s(), "sample_period_s", &v);
   const uint64_t channels = r->has_scalar() ? 1 : 4;
-  const uint64_t values = uint64_t{r->trial_count()} * r->samples_per_trial() * channels;
-  if (values > limits.max_simulated_values) {
+  // trial_count * samples_per_trial fits in 64 bits (both are 32-bit), the
+  // product with the channels may not: compare against the limit / channels.
+  const uint64_t samples = uint64_t{r->trial_count()} * r->samples_per_trial();
+  if (samples > limits.max_simulated_values / channels) {
     v.Add("samples_per_trial", "trial_count * samples_per_trial * channels = " +
-                                   std::to_string(values) + " exceeds " +
-                                   std::to_string(limits.max_simulated_values));
+                                   std::to_string(samples) + " * " + std::to_string(channels) +
+                                   " exceeds " + std::to_string(limits.max_simulated_values));
   }
   if (r->has_scalar()) {
     // Stricter than the simulator's sigma_w >= 0: without process noise

@@ -274,6 +274,11 @@ std::vector<MessageCase> MessageCases() {
         r->set_trial_count(4000000000u);
         r->set_samples_per_trial(4000000000u);
       }, kInvalid, "samples_per_trial", "trial_count * samples_per_trial"),
+      Make<S>("pendulum 2^31 x 2^31 samples (x 4 channels wraps to 0)", sim, Simulate, [](S* r) {
+        r->mutable_pendulum();  // clears scalar
+        r->set_trial_count(1u << 31);
+        r->set_samples_per_trial(1u << 31);
+      }, kInvalid, "samples_per_trial", "trial_count * samples_per_trial"),
       Make<S>("NaN noise", sim, Simulate,
               [](S* r) { r->mutable_scalar()->set_process_noise_sd(kNaN); },
               kInvalid, "scalar.process_noise_sd", "finite and > 0"),

@@ -52,6 +52,10 @@ TEST(ConfigFlags, AcceptsEveryFlagSpelling) {
   EXPECT_FALSE(p.config.access_log);
   EXPECT_FALSE(p.config.auth_exempt_health);
   EXPECT_EQ(p.config.grace_seconds, 0);
+  // Decimal, not octal: strtoll base 0 would read 8.
+  EXPECT_EQ(Parse({"--threads=010"}).config.threads, 10);
+  EXPECT_EQ(Parse({"--threads=0"}).config.threads, 0);
+  EXPECT_EQ(Parse({"--cache-ttl-seconds=000"}).config.cache_ttl_seconds, 0);
 }
 
 TEST(ConfigFlags, RejectsBadValuesNamingTheFlag) {
@@ -72,7 +76,6 @@ TEST(ConfigFlags, RejectsBadValuesNamingTheFlag) {
       {{"--grpc-addr=h: 80"}, "--grpc-addr"},
       {{"--threads=8x"}, "--threads"},
       {{"--threads=0x10"}, "--threads"},
-      {{"--threads=010"}, "--threads"},  // would be octal 8
       {{"--threads= 8"}, "--threads"},
       {{"--threads=+8"}, "--threads"},
       {{"--threads=1.5"}, "--threads"},
@@ -90,6 +93,7 @@ TEST(ConfigFlags, RejectsBadValuesNamingTheFlag) {
       {{"--grace-seconds=3601"}, "--grace-seconds"},
       {{"--access-log=maybe"}, "--access-log"},
       {{"--threads"}, "--threads"},  // no value
+      {{"--threads=1", "--threads=2"}, "--threads"},
       {{"--no-such-flag=1"}, "--no-such-flag"},
       {{"stray"}, "stray"},
       {{"--tls-cert=a.pem"}, "--tls-cert"},
