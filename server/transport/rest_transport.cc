@@ -1,6 +1,7 @@
 #include "server/transport/rest_transport.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <chrono>
@@ -67,6 +68,70 @@ void SendError(const Status& s, httplib::Response& res, int http_status = 0) {
 Status UnsupportedMediaType(const std::string& expected) {
   return Status(Code::kInvalidArgument, "Content-Type must be " + expected,
                 {FieldViolation{"Content-Type", "unsupported media type"}});
+}
+
+// A response sent from the pre-routing handler goes out before httplib reads
+// the body; on a kept-alive connection the unread body would then be parsed
+// as the next request (request smuggling behind a proxy). So such a
+// connection stops reading (shutdown(SHUT_RD): the next read is EOF) and
+// closes after the answer.
+void CloseAfterResponse(const httplib::Request& req, httplib::Response& res) {
+  res.set_header("Connection", "close");
+  const int fd =
+      FindConnectedSocket(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
+  if (fd >= 0) ::shutdown(fd, SHUT_RD);
+}
+
+bool HasBody(const httplib::Request& req) {
+  return req.has_header("Transfer-Encoding") ||
+         (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+}
+
+// The body's framing, checked from the headers before httplib reads the
+// body. httplib itself would take "Content-Length: abc" as 0 (and the body
+// as the next request), wrap "-5" to 2^64 - 5, read and discard a body over
+// the limit byte by byte before answering 413 (a declared 10^15 bytes holds
+// the worker until the client gives up), and buffer a chunked body of any
+// size. Returns the HTTP status to refuse with (0 = fine).
+int CheckBodyFraming(const httplib::Request& req, const MethodSpec* m, uint64_t max_bytes,
+                     Status* refusal) {
+  const size_t lengths = req.get_header_value_count("Content-Length");
+  const bool chunked = req.has_header("Transfer-Encoding");
+  if (lengths > 1 || (lengths == 1 && chunked)) {
+    *refusal = Status(Code::kInvalidArgument,
+                      "give one Content-Length or Transfer-Encoding: chunked, not several",
+                      {FieldViolation{"Content-Length", "must appear at most once, without "
+                                                        "Transfer-Encoding"}});
+    return 400;
+  }
+  if (chunked) {
+    // The NDJSON stream reads its body as it comes, line by line (bounded);
+    // a unary body is buffered whole, so its size must be known up front.
+    if (m != nullptr && m->kind == MethodSpec::Kind::kItemStream) return 0;
+    *refusal = Status(Code::kInvalidArgument,
+                      "a unary method needs a Content-Length (chunked bodies are streamed "
+                      "only by ScoreCohort)",
+                      {FieldViolation{"Content-Length", "is required"}});
+    return 411;
+  }
+  if (lengths == 0) return 0;
+  const std::string value = req.get_header_value("Content-Length");
+  uint64_t length = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), length);
+  if (value.empty() || ec == std::errc::invalid_argument || end != value.data() + value.size() ||
+      value[0] == '-' || value[0] == '+') {
+    *refusal = Status(Code::kInvalidArgument, "Content-Length must be a decimal byte count",
+                      {FieldViolation{"Content-Length", "must be a decimal byte count"}});
+    return 400;
+  }
+  if (ec == std::errc::result_out_of_range || length > max_bytes) {
+    *refusal = Status(Code::kResourceExhausted,
+                      "request body exceeds the limit of " + std::to_string(max_bytes) +
+                          " bytes (--max-body-mb)",
+                      {FieldViolation{"body", "too large"}});
+    return 413;
+  }
+  return 0;
 }
 
 // One unary method: decode (JSON or binary protobuf), call, encode.
@@ -315,6 +380,14 @@ void RestTransport::RegisterRoutes() {
       res.set_header("WWW-Authenticate", "Bearer");
       SendError(Status(Code::kUnauthenticated, "missing or invalid bearer token"),
                 res);
+      if (HasBody(req)) CloseAfterResponse(req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    Status refusal;
+    if (const int http = CheckBodyFraming(req, ctx->service->FindRestRoute(req.method, req.path),
+                                          ctx->service->limits().max_request_bytes, &refusal)) {
+      SendError(refusal, res, http);
+      CloseAfterResponse(req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;

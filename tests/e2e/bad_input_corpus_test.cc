@@ -37,8 +37,10 @@ class BadInputCorpus : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir();
     server_ = new TestServer(TestConfig(dir_->path()));
+    channel_ = new std::shared_ptr<grpc::Channel>(server_->Channel());
   }
   static void TearDownTestSuite() {
+    delete channel_;
     delete server_;
     delete dir_;
   }
@@ -53,7 +55,7 @@ class BadInputCorpus : public ::testing::Test {
     EXPECT_EQ(health->status, 200);
     const auto identify = StillServingRequest();
     std::string out;
-    EXPECT_TRUE(CallRaw(server_->Channel(), "IdentifySystem", identify.SerializeAsString(), &out)
+    EXPECT_TRUE(CallRaw(*channel_, "IdentifySystem", identify.SerializeAsString(), &out)
                     .ok());
     auto res = rest->Post("/v1:identifySystem", server::EncodeJson(identify), "application/json");
     ASSERT_TRUE(res);
@@ -80,10 +82,12 @@ class BadInputCorpus : public ::testing::Test {
 
   static TempDir* dir_;
   static TestServer* server_;
+  static std::shared_ptr<grpc::Channel>* channel_;
 };
 
 TempDir* BadInputCorpus::dir_ = nullptr;
 TestServer* BadInputCorpus::server_ = nullptr;
+std::shared_ptr<grpc::Channel>* BadInputCorpus::channel_ = nullptr;
 
 // Resident memory after the whole corpus, over the same after a first
 // pass, in KiB: a leak per case shows as growth between passes.
@@ -102,7 +106,7 @@ TEST_F(BadInputCorpus, MessageCasesOnBothTransports) {
 
       std::string out;
       const grpc::Status gs =
-          CallRaw(server_->Channel(), c.method, request->SerializeAsString(), &out);
+          CallRaw(*channel_, c.method, request->SerializeAsString(), &out);
       EXPECT_EQ(static_cast<int>(gs.error_code()), static_cast<int>(c.code))
           << gs.error_message();
       const auto gv = GrpcFieldViolations(gs);
@@ -153,7 +157,7 @@ TEST_F(BadInputCorpus, GrpcByteCases) {
   for (const GrpcBytesCase& c : GrpcBytesCases()) {
     SCOPED_TRACE(c.name);
     std::string out;
-    const grpc::Status gs = CallRaw(server_->Channel(), c.method, c.bytes, &out);
+    const grpc::Status gs = CallRaw(*channel_, c.method, c.bytes, &out);
     EXPECT_EQ(static_cast<int>(gs.error_code()), static_cast<int>(c.code)) << gs.error_message();
     if (!c.field.empty()) {
       const auto gv = GrpcFieldViolations(gs);
@@ -213,6 +217,23 @@ TEST_F(BadInputCorpus, RawHttpCases) {
   }
 }
 
+// A request refused from its headers (here: a non-numeric Content-Length)
+// is answered before its body is read; the body must not then be taken as
+// the next request on the connection (request smuggling), so the server
+// answers once and closes.
+TEST_F(BadInputCorpus, RefusedBodyIsNotReadAsTheNextRequest) {
+  RawConnection conn(server_->rest_port());
+  ASSERT_TRUE(conn.connected());
+  const std::string smuggled = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+  conn.Send("POST /v1:identifySystem HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            "Content-Length: 1e3\r\n\r\n" + smuggled);
+  const std::string first = conn.ReadResponse(10s);
+  EXPECT_EQ(HttpStatusOf(first), 400) << first.substr(0, 300);
+  const std::string rest = conn.ReadResponse(2s);
+  EXPECT_EQ(rest.find("HTTP/1.1"), std::string::npos) << rest.substr(0, 300);
+  EXPECT_TRUE(conn.ClosedByPeer(5s));
+}
+
 // Slow clients: connections that trickle a request one byte at a time or
 // stop after half their headers hold a REST worker each; the others are
 // served meanwhile, and closing them frees the workers.
@@ -254,7 +275,7 @@ TEST_F(BadInputCorpus, ClientsThatDisconnectMidBody) {
 
 TEST_F(BadInputCorpus, HasAtLeastSixtyNamedCases) {
   const size_t total = MessageCases().size() + RestCases().size() + GrpcBytesCases().size() +
-                       NdjsonCases().size() + RawHttpCases().size() + 2;  // + the two above
+                       NdjsonCases().size() + RawHttpCases().size() + 3;  // + the three above
   RecordProperty("cases", std::to_string(total));
   EXPECT_GE(total, 60u);
 }
