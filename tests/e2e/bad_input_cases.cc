@@ -322,7 +322,7 @@ std::vector<MessageCase> MessageCases() {
         for (double& v : *r->mutable_trials(0)->mutable_tilt_rad()) v = (x = std::min(x * 2, 1e300));
       }, kInvalid, "trials[0].tilt_rad", ""),
       Make<F>("unknown direction", fit, Recovery,
-              [](F* r) { r->mutable_trials(0)->set_direction(static_cast<v1::SwayDirection>(9)); },
+              [](F* r) { r->mutable_trials(0)->set_direction(static_cast<v1::PushDirection>(9)); },
               kInvalid, "trials[0].direction", "unknown enum value"),
 
       // AnalyzeDelayStability
@@ -472,11 +472,11 @@ std::vector<GrpcBytesCase> GrpcBytesCases() {
   }
   return {
       {"garbage bytes", "IdentifySystem", std::string("\xff\xff\xff\xff", 4), Code::kInvalidArgument,
-       "body", ""},
+       "request", "must be a valid binary protobuf"},
       {"truncated message", "IdentifySystem", binary.substr(0, binary.size() / 2),
-       Code::kInvalidArgument, "body", ""},
+       Code::kInvalidArgument, "request", "must be a valid binary protobuf"},
       {"invalid UTF-8 in a string field", "IdentifySystem", bad_utf8, Code::kInvalidArgument,
-       "body", ""},
+       "request", "must be a valid binary protobuf"},
       {"unknown method", "NoSuchMethod", binary, Code::kUnimplemented, "", ""},
   };
 }
@@ -493,7 +493,7 @@ std::vector<NdjsonCase> NdjsonCases() {
       {"a line nested 10^5 deep", deep + "\n", 0, Code::kInvalidArgument, "lines[0]",
        "must be a valid"},
       {"an item without a request", "{\"correlationId\":\"" + kUnicodeGarbage + "\"}\n", 0,
-       Code::kInvalidArgument, "request", ""},
+       Code::kInvalidArgument, "request", "exactly one of"},
       {"a truncated last line", good + "\n" + good.substr(0, good.size() / 3), 1,
        Code::kInvalidArgument, "lines[1]", "must be a valid"},
   };
