@@ -5,6 +5,7 @@
 // any per-sample work) and CR(10) on the derived states (what the service
 // does next). Also the Prieto sway measures of one 9000 x 2 trial. Run on
 // one core:  taskset -c 0 ./bench_imu --benchmark_repetitions=5
+// (the two-thread DeriveSwayStates needs both: taskset -c 0,1).
 #include <benchmark/benchmark.h>
 
 #include "core/control/dip_simulator.h"
@@ -72,15 +73,18 @@ void BM_CopyPass(benchmark::State& state) {
 }
 BENCHMARK(BM_CopyPass)->Unit(benchmark::kMicrosecond);
 
+// Argument: ImuOptions::threads (1: the library default; 2: the service's).
+// With 2, CPU time counts only the calling thread: read the wall time.
 void BM_DeriveSwayStates(benchmark::State& state) {
   const ImuRecording& rec = Recording();
-  const ImuOptions options = Options();
+  ImuOptions options = Options();
+  options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     SwayStatesResult r = DeriveSwayStates(rec, options);
     benchmark::DoNotOptimize(r.trials.back().states.data());
   }
 }
-BENCHMARK(BM_DeriveSwayStates)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeriveSwayStates)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_Cr10OnDerivedStates(benchmark::State& state) {
   const SwayStatesResult r = DeriveSwayStates(Recording(), Options());

@@ -9,5 +9,6 @@ add_library(bid_imu
   sway_states.cc
   synthetic_imu.cc
   tilt_fusion.cc)
-target_link_libraries(bid_imu PUBLIC bid_common bid_control)
+find_package(Threads REQUIRED)
+target_link_libraries(bid_imu PUBLIC bid_common bid_control PRIVATE Threads::Threads)
 target_compile_features(bid_imu PUBLIC cxx_std_20)

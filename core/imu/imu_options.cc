@@ -55,6 +55,7 @@ bool SaturationOptions::IsValid(std::string* error) const {
 bool ImuOptions::IsValid(std::string* error) const {
   if (!still.IsValid(error) || !fusion.IsValid(error) || !saturation.IsValid(error)) return false;
   if (min_samples_per_trial < 2) return Fail(error, "min_samples_per_trial must be >= 2");
+  if (threads < 1 || threads > 64) return Fail(error, "threads must be in [1, 64]");
   return true;
 }
 

@@ -91,6 +91,11 @@ struct ImuOptions {
   SaturationOptions saturation;
   /// Trials shorter than this are rejected.
   int min_samples_per_trial = 10;
+  /// Threads the trials are shared between, in [1, 64]. Trials are
+  /// independent and each writes its own result, so the result (errors and
+  /// warnings included) is the same for every count; 1 keeps the caller's
+  /// thread only, the right default for a library.
+  int threads = 1;
 
   bool IsValid(std::string* error) const;
 };

@@ -156,7 +156,8 @@ SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& sample
   Require(samples.cols() == 2, kFn, Argument("samples"), "must have 2 columns (AP, ML)");
   const Eigen::Index n = samples.rows();
   Require(n >= 4, kFn, Argument("samples"), "has ", n, " rows; at least 4 are needed");
-  for (Eigen::Index r = 0; r < n; ++r) {
+  const bool finite = samples.allFinite();  // one pass; the row only on failure
+  for (Eigen::Index r = 0; !finite && r < n; ++r) {
     Require(samples.row(r).allFinite(), kFn, Argument("samples"), "row ", r,
             " is not finite (NaN or Inf)");
   }

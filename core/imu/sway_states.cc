@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/common/check.h"
+#include "core/common/parallel_for.h"
 #include "core/imu/sensor_alignment.h"
 #include "core/imu/tilt_fusion.h"
 
@@ -21,22 +22,29 @@ std::string SensorPath(int trial, int sensor) {
 
 // First row with a non-finite entry, or -1.
 Eigen::Index FirstNonFiniteRow(const Eigen::MatrixXd& m) {
+  if (m.allFinite()) return -1;  // one vectorised pass; rows only on failure
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     if (!m.row(r).allFinite()) return r;
   }
   return -1;
 }
 
+// One sensor's samples in SI units: the recording's own matrices when they
+// are in m/s^2 and rad/s (no copy), converted copies otherwise.
 struct SiSamples {
-  Eigen::MatrixXd acceleration;  // m/s^2
-  Eigen::MatrixXd angular_rate;  // rad/s
-  Eigen::VectorXd step;          // step(k) = t_k - t_{k-1}
-  Eigen::VectorXd timestamps;
+  SiSamples() = default;
+  SiSamples(const SiSamples&) = delete;  // points into itself
+  SiSamples& operator=(const SiSamples&) = delete;
+
+  const Eigen::MatrixXd* acceleration = nullptr;  // m/s^2
+  const Eigen::MatrixXd* angular_rate = nullptr;  // rad/s
+  Eigen::VectorXd step;                           // step(k) = t_k - t_{k-1}
+  Eigen::MatrixXd converted_acceleration, converted_angular_rate;
 };
 
 // Checks one sensor and converts it to SI units.
-SiSamples CheckAndConvert(const ImuSensorRecording& s, const std::string& path,
-                          double sample_period, const ImuOptions& options) {
+void CheckAndConvert(const ImuSensorRecording& s, const std::string& path, double sample_period,
+                     const ImuOptions& options, SiSamples* out) {
   Require(s.placement != SensorPlacement::kUnspecified &&
               (IsUpperBodyPlacement(s.placement) || IsLowerBodyPlacement(s.placement)),
           kFn, Argument(path + ".placement"), "must be a known SensorPlacement");
@@ -67,17 +75,19 @@ SiSamples CheckAndConvert(const ImuSensorRecording& s, const std::string& path,
   Require(std::isfinite(s.height_above_joint_m) && s.height_above_joint_m >= 0.0 &&
               s.height_above_joint_m <= 3.0,
           kFn, Argument(path + ".height_above_joint_m"), "must be in [0, 3] m (0: not compensated)");
-  SiSamples out;
-  out.acceleration = s.acceleration;
-  if (s.acceleration_unit == AccelerationUnit::kStandardGravity) out.acceleration *= kStandardGravityMps2;
-  out.angular_rate = s.angular_rate;
-  if (s.angular_rate_unit == AngularRateUnit::kDegreesPerSecond) out.angular_rate *= kPi / 180.0;
-  out.step = Eigen::VectorXd::Constant(n, sample_period);
-  out.step(0) = 0.0;
-  if (s.timestamps.size() == 0) {
-    out.timestamps = Eigen::VectorXd::LinSpaced(n, 0.0, sample_period * static_cast<double>(n - 1));
-    return out;
+  out->acceleration = &s.acceleration;
+  if (s.acceleration_unit == AccelerationUnit::kStandardGravity) {
+    out->converted_acceleration = s.acceleration * kStandardGravityMps2;
+    out->acceleration = &out->converted_acceleration;
   }
+  out->angular_rate = &s.angular_rate;
+  if (s.angular_rate_unit == AngularRateUnit::kDegreesPerSecond) {
+    out->converted_angular_rate = s.angular_rate * (kPi / 180.0);
+    out->angular_rate = &out->converted_angular_rate;
+  }
+  out->step = Eigen::VectorXd::Constant(n, sample_period);
+  out->step(0) = 0.0;
+  if (s.timestamps.size() == 0) return;
   const Argument time_arg(path + ".timestamps");
   Require(s.timestamps.size() == n, kFn, time_arg, "has ", s.timestamps.size(),
           " entries; acceleration has ", n, " rows");
@@ -89,10 +99,15 @@ SiSamples CheckAndConvert(const ImuSensorRecording& s, const std::string& path,
             " (timestamps must be strictly increasing)");
     Require(dt <= 1.5 * sample_period, kFn, time_arg, "row ", k, " follows row ", k - 1,
             " after more than 1.5 sample periods (gap)");
-    out.step(k) = dt;
+    out->step(k) = dt;
   }
-  out.timestamps = s.timestamps;
-  return out;
+}
+
+// The sample times of a sensor: its timestamps, or k * sample_period.
+Eigen::VectorXd SampleTimes(const ImuSensorRecording& s, double sample_period) {
+  if (s.timestamps.size() > 0) return s.timestamps;
+  const Eigen::Index n = s.acceleration.rows();
+  return Eigen::VectorXd::LinSpaced(n, 0.0, sample_period * static_cast<double>(n - 1));
 }
 
 int CountSaturatedRows(const Eigen::MatrixXd& m, double full_scale, double tolerance,
@@ -100,6 +115,8 @@ int CountSaturatedRows(const Eigen::MatrixXd& m, double full_scale, double toler
   const double limit = (1.0 - tolerance) * full_scale;
   int count = 0;
   *first = -1;
+  // The usual case in one vectorised pass (the samples are finite here).
+  if (m.size() == 0 || m.cwiseAbs().maxCoeff() < limit) return 0;
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     if (m.row(r).cwiseAbs().maxCoeff() >= limit) {
       if (count == 0) *first = r;
@@ -115,7 +132,7 @@ struct StillWindow {
 
 StillWindow ChooseStillWindow(const SiSamples& si, double sample_period,
                               const StillWindowOptions& o, int trial) {
-  const int n = static_cast<int>(si.acceleration.rows());
+  const int n = static_cast<int>(si.acceleration->rows());
   const Argument trial_arg("trials", trial);
   if (o.mode == StillWindowMode::kWholeTrial) {
     Require(n >= o.min_samples, kFn, trial_arg, "has ", n,
@@ -133,7 +150,7 @@ StillWindow ChooseStillWindow(const SiSamples& si, double sample_period,
   }
   Require(length <= n, kFn, Argument("options.still.duration_s"), "gives ", length,
           " samples; trial ", trial, " has ", n);
-  return {DetectStillWindowStart(si.angular_rate, length), length};
+  return {DetectStillWindowStart(*si.angular_rate, length), length};
 }
 
 struct TrialLayout {
@@ -163,6 +180,144 @@ TrialLayout ClassifyTrial(const ImuTrial& trial, int index) {
   Require(layout.upper >= 0, kFn, arg, "needs an upper-body sensor (LOWER_BACK, PELVIS or TRUNK)");
   layout.model = count == 1 ? SwayModel::kSingleInvertedPendulum : SwayModel::kDoubleInvertedPendulum;
   return layout;
+}
+
+struct DerivedTrial {
+  SwayTrialStates states;
+  std::vector<ImuWarning> warnings;
+};
+
+// Units, checks, saturation, still-window calibration and the segment-frame
+// specific force and bias-free rate of sensor j of trial i.
+struct CalibratedSensor {
+  SensorCalibration calibration;
+  Eigen::MatrixXd force, rate;  // N x 3, segment frame
+  Eigen::VectorXd step;
+};
+
+CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j, Eigen::Index n,
+                                 double dt, const ImuOptions& options,
+                                 std::vector<ImuWarning>* warnings) {
+  const std::string path = SensorPath(i, j);
+  SiSamples si;
+  CheckAndConvert(sensor, path, dt, options, &si);
+  Require(si.acceleration->rows() == n, kFn, Argument(path + ".acceleration"), "has ",
+          si.acceleration->rows(), " samples; sensors[0] of the trial has ", n,
+          " (sensors must be sampled together)");
+  const Eigen::Matrix3d nominal = NominalSensorToSegment(sensor.axes, path + ".axes");
+  if (sensor.magnetic_field.size() > 0) {
+    warnings->push_back({ImuWarningCode::kMagnetometerIgnored, i, j,
+                         path + ".magnetic_field is ignored (tilt needs no heading)"});
+  }
+
+  CalibratedSensor out;
+  SensorCalibration& cal = out.calibration;
+  Eigen::Index first_acc = -1, first_gyro = -1;
+  const SaturationOptions& sat = options.saturation;
+  const int acc_sat = CountSaturatedRows(*si.acceleration, sat.acceleration_full_scale,
+                                         sat.relative_tolerance, &first_acc);
+  const int gyro_sat = CountSaturatedRows(*si.angular_rate, sat.angular_rate_full_scale,
+                                          sat.relative_tolerance, &first_gyro);
+  cal.saturated_samples = acc_sat + gyro_sat;
+  for (const auto& [count, first_row, field] :
+       {std::tuple{acc_sat, first_acc, ".acceleration"},
+        std::tuple{gyro_sat, first_gyro, ".angular_rate"}}) {
+    if (count == 0) continue;
+    const std::string rule = "has " + std::to_string(count) +
+                             " rows at full scale (saturated), first at row " +
+                             std::to_string(first_row);
+    Require(!sat.fail_on_saturation, kFn, Argument(path + field), rule);
+    warnings->push_back({ImuWarningCode::kSaturation, i, j, path + field + " " + rule});
+  }
+
+  const StillWindow window = ChooseStillWindow(si, dt, options.still, i);
+  const StillnessStatistics still =
+      ComputeStillness(*si.acceleration, *si.angular_rate, window.start, window.length);
+  const bool acc_still =
+      still.acceleration_magnitude_sd <= options.still.max_acceleration_magnitude_sd;
+  const bool gyro_still = still.angular_rate_rms <= options.still.max_angular_rate_rms;
+  if (!acc_still || !gyro_still) {
+    std::ostringstream rule;
+    rule << "still window (samples " << window.start << " to "
+         << window.start + window.length - 1 << ") is not still: "
+         << (acc_still ? "" : "SD of |acceleration| above options.still.max_acceleration_magnitude_sd")
+         << (!acc_still && !gyro_still ? " and " : "")
+         << (gyro_still ? "" : "angular-rate RMS above options.still.max_angular_rate_rms");
+    Require(!options.still.fail_if_not_still, kFn, Argument(path), rule.str());
+    warnings->push_back({ImuWarningCode::kStillWindowNotStill, i, j, path + " " + rule.str()});
+  }
+  Require(still.mean_acceleration.norm() > 0.1 * kStandardGravityMps2, kFn,
+          Argument(path + ".acceleration"),
+          "mean over the still window is far below 1 g; gravity direction undefined");
+  cal.sensor_to_segment = AlignToGravity(nominal, still.mean_acceleration);
+  cal.mounting_tilt_rad = MountingTiltAngle(nominal, cal.sensor_to_segment);
+  cal.gyro_bias = still.mean_angular_rate;
+  cal.still_start = window.start;
+  cal.still_length = window.length;
+  cal.still_acceleration_magnitude_sd = still.acceleration_magnitude_sd;
+  cal.still_angular_rate_rms = still.angular_rate_rms;
+
+  out.force.noalias() = *si.acceleration * cal.sensor_to_segment.transpose();
+  out.rate.noalias() =
+      (si.angular_rate->rowwise() - cal.gyro_bias.transpose()) * cal.sensor_to_segment.transpose();
+  const Eigen::Vector3d residual =
+      ResidualGyroBias(out.force, out.rate, si.step, window.start, window.length);
+  out.rate.rowwise() -= residual.transpose();
+  cal.gyro_bias += cal.sensor_to_segment.transpose() * residual;
+  out.step = std::move(si.step);
+  return out;
+}
+
+// Trial i: every sensor calibrated, its linear acceleration removed
+// (lever-arm compensation), its tilt fused, the states assembled.
+DerivedTrial DeriveTrial(const ImuRecording& recording, int i, const TrialLayout& first,
+                         const ImuOptions& options) {
+  const ImuTrial& trial = recording.trials[static_cast<size_t>(i)];
+  const TrialLayout layout = ClassifyTrial(trial, i);
+  Require(layout.model == first.model && layout.upper == first.upper, kFn,
+          Argument("trials", i).Member("sensors"), "must have the layout of trials[0]");
+  DerivedTrial result;
+  SwayTrialStates& out = result.states;
+  const double dt = recording.sample_period;
+  const Eigen::Index n = trial.sensors[0].acceleration.rows();
+  std::vector<CalibratedSensor> sensors;
+  sensors.reserve(trial.sensors.size());
+  for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
+    sensors.push_back(CalibrateSensor(trial.sensors[j], i, j, n, dt, options, &result.warnings));
+    if (j == 0) out.timestamps = SampleTimes(trial.sensors[0], dt);
+  }
+  const int lower = layout.lower >= 0 ? layout.lower : layout.upper;
+  const Eigen::MatrixXd lower_alpha =
+      AngularAcceleration(sensors[lower].rate, sensors[lower].step, options.fusion);
+  for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
+    CalibratedSensor& c = sensors[j];
+    const double h = trial.sensors[j].height_above_joint_m;
+    const bool upper_of_two = layout.model == SwayModel::kDoubleInvertedPendulum && j == layout.upper;
+    if (h > 0.0 || (upper_of_two && recording.hip_height_m > 0.0)) {
+      if (j == lower) {
+        c.force -= LeverArmAcceleration(lower_alpha, c.rate, h);
+      } else {
+        c.force -= LeverArmAcceleration(AngularAcceleration(c.rate, c.step, options.fusion), c.rate, h);
+      }
+      if (upper_of_two) {
+        c.force -= LeverArmAcceleration(lower_alpha, sensors[lower].rate, recording.hip_height_m);
+      }
+    }
+    out.segment_tilt.push_back(FuseTilt(c.force, c.rate, c.step, options.fusion));
+    out.calibration.push_back(c.calibration);
+  }
+  if (layout.model == SwayModel::kSingleInvertedPendulum) {
+    out.states = out.segment_tilt[layout.upper];
+  } else {
+    const Eigen::MatrixXd& lower_tilt = out.segment_tilt[layout.lower];
+    const Eigen::MatrixXd& upper_tilt = out.segment_tilt[layout.upper];
+    out.states.resize(n, 4);
+    out.states.col(0) = lower_tilt.col(0);
+    out.states.col(1) = upper_tilt.col(0) - lower_tilt.col(0);
+    out.states.col(2) = lower_tilt.col(2);
+    out.states.col(3) = upper_tilt.col(2) - lower_tilt.col(2);
+  }
+  return result;
 }
 
 }  // namespace
@@ -216,121 +371,21 @@ SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOption
   summary.num_trials = static_cast<int>(recording.trials.size());
   summary.num_sensors = static_cast<int>(recording.trials[0].sensors.size());
 
-  for (int i = 0; i < summary.num_trials; ++i) {
-    const ImuTrial& trial = recording.trials[i];
-    const TrialLayout layout = ClassifyTrial(trial, i);
-    Require(layout.model == first.model && layout.upper == first.upper, kFn,
-            Argument("trials", i).Member("sensors"), "must have the layout of trials[0]");
-    SwayTrialStates out;
-    Eigen::Index n = -1;
-    std::vector<Eigen::MatrixXd> forces, rates;
-    std::vector<Eigen::VectorXd> steps;
-    for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
-      const ImuSensorRecording& sensor = trial.sensors[j];
-      const std::string path = SensorPath(i, j);
-      const SiSamples si = CheckAndConvert(sensor, path, dt, options);
-      if (n < 0) {
-        n = si.acceleration.rows();
-        out.timestamps = si.timestamps;
-      }
-      Require(si.acceleration.rows() == n, kFn, Argument(path + ".acceleration"), "has ",
-              si.acceleration.rows(), " samples; sensors[0] of the trial has ", n,
-              " (sensors must be sampled together)");
-      const Eigen::Matrix3d nominal = NominalSensorToSegment(sensor.axes, path + ".axes");
-      if (sensor.magnetic_field.size() > 0) {
-        result.warnings.push_back({ImuWarningCode::kMagnetometerIgnored, i, j,
-                                   path + ".magnetic_field is ignored (tilt needs no heading)"});
-      }
-
-      SensorCalibration cal;
-      Eigen::Index first_acc = -1, first_gyro = -1;
-      const SaturationOptions& sat = options.saturation;
-      const int acc_sat = CountSaturatedRows(si.acceleration, sat.acceleration_full_scale,
-                                             sat.relative_tolerance, &first_acc);
-      const int gyro_sat = CountSaturatedRows(si.angular_rate, sat.angular_rate_full_scale,
-                                              sat.relative_tolerance, &first_gyro);
-      cal.saturated_samples = acc_sat + gyro_sat;
-      for (const auto& [count, first_row, field] :
-           {std::tuple{acc_sat, first_acc, ".acceleration"},
-            std::tuple{gyro_sat, first_gyro, ".angular_rate"}}) {
-        if (count == 0) continue;
-        const std::string rule = "has " + std::to_string(count) +
-                                 " rows at full scale (saturated), first at row " +
-                                 std::to_string(first_row);
-        Require(!sat.fail_on_saturation, kFn, Argument(path + field), rule);
-        result.warnings.push_back({ImuWarningCode::kSaturation, i, j, path + field + " " + rule});
-      }
-
-      const StillWindow window = ChooseStillWindow(si, dt, options.still, i);
-      const StillnessStatistics still =
-          ComputeStillness(si.acceleration, si.angular_rate, window.start, window.length);
-      const bool acc_still =
-          still.acceleration_magnitude_sd <= options.still.max_acceleration_magnitude_sd;
-      const bool gyro_still = still.angular_rate_rms <= options.still.max_angular_rate_rms;
-      if (!acc_still || !gyro_still) {
-        std::ostringstream rule;
-        rule << "still window (samples " << window.start << " to "
-             << window.start + window.length - 1 << ") is not still: "
-             << (acc_still ? "" : "SD of |acceleration| above options.still.max_acceleration_magnitude_sd")
-             << (!acc_still && !gyro_still ? " and " : "")
-             << (gyro_still ? "" : "angular-rate RMS above options.still.max_angular_rate_rms");
-        Require(!options.still.fail_if_not_still, kFn, Argument(path), rule.str());
-        result.warnings.push_back({ImuWarningCode::kStillWindowNotStill, i, j, path + " " + rule.str()});
-      }
-      Require(still.mean_acceleration.norm() > 0.1 * kStandardGravityMps2, kFn,
-              Argument(path + ".acceleration"),
-              "mean over the still window is far below 1 g; gravity direction undefined");
-      cal.sensor_to_segment = AlignToGravity(nominal, still.mean_acceleration);
-      cal.mounting_tilt_rad = MountingTiltAngle(nominal, cal.sensor_to_segment);
-      cal.gyro_bias = still.mean_angular_rate;
-      cal.still_start = window.start;
-      cal.still_length = window.length;
-      cal.still_acceleration_magnitude_sd = still.acceleration_magnitude_sd;
-      cal.still_angular_rate_rms = still.angular_rate_rms;
-
-      const Eigen::MatrixXd force = si.acceleration * cal.sensor_to_segment.transpose();
-      Eigen::MatrixXd rate =
-          (si.angular_rate.rowwise() - cal.gyro_bias.transpose()) * cal.sensor_to_segment.transpose();
-      const Eigen::Vector3d residual =
-          ResidualGyroBias(force, rate, si.step, window.start, window.length);
-      rate.rowwise() -= residual.transpose();
-      cal.gyro_bias += cal.sensor_to_segment.transpose() * residual;
-      forces.push_back(force);
-      rates.push_back(std::move(rate));
-      steps.push_back(si.step);
+  // Trials are independent: each fills its own slot, and the lowest
+  // failing trial's error is the one thrown, as in a serial loop.
+  std::vector<DerivedTrial> trials(recording.trials.size());
+  ParallelFor(summary.num_trials, options.threads, [&](int i) {
+    trials[static_cast<size_t>(i)] = DeriveTrial(recording, i, first, options);
+  });
+  result.trials.reserve(trials.size());
+  for (DerivedTrial& t : trials) {
+    for (const SensorCalibration& cal : t.states.calibration) {
       summary.max_mounting_tilt_rad = std::max(summary.max_mounting_tilt_rad, cal.mounting_tilt_rad);
       summary.max_gyro_bias_norm = std::max(summary.max_gyro_bias_norm, cal.gyro_bias.norm());
-      out.calibration.push_back(cal);
     }
-    // Linear acceleration of each sensor (lever-arm compensation), then tilt.
-    const int lower = layout.lower >= 0 ? layout.lower : layout.upper;
-    const Eigen::MatrixXd lower_alpha = AngularAcceleration(rates[lower], steps[lower], options.fusion);
-    for (int j = 0; j < static_cast<int>(trial.sensors.size()); ++j) {
-      const double h = trial.sensors[j].height_above_joint_m;
-      const bool upper_of_two = layout.model == SwayModel::kDoubleInvertedPendulum && j == layout.upper;
-      if (h > 0.0 || (upper_of_two && recording.hip_height_m > 0.0)) {
-        const Eigen::MatrixXd alpha =
-            j == lower ? lower_alpha : AngularAcceleration(rates[j], steps[j], options.fusion);
-        forces[j] -= LeverArmAcceleration(alpha, rates[j], h);
-        if (upper_of_two) {
-          forces[j] -= LeverArmAcceleration(lower_alpha, rates[lower], recording.hip_height_m);
-        }
-      }
-      out.segment_tilt.push_back(FuseTilt(forces[j], rates[j], steps[j], options.fusion));
-    }
-    if (layout.model == SwayModel::kSingleInvertedPendulum) {
-      out.states = out.segment_tilt[layout.upper];
-    } else {
-      const Eigen::MatrixXd& lower_tilt = out.segment_tilt[layout.lower];
-      const Eigen::MatrixXd& upper_tilt = out.segment_tilt[layout.upper];
-      out.states.resize(n, 4);
-      out.states.col(0) = lower_tilt.col(0);
-      out.states.col(1) = upper_tilt.col(0) - lower_tilt.col(0);
-      out.states.col(2) = lower_tilt.col(2);
-      out.states.col(3) = upper_tilt.col(2) - lower_tilt.col(2);
-    }
-    summary.total_samples += static_cast<long>(n);
-    result.trials.push_back(std::move(out));
+    summary.total_samples += static_cast<long>(t.states.states.rows());
+    for (ImuWarning& w : t.warnings) result.warnings.push_back(std::move(w));
+    result.trials.push_back(std::move(t.states));
   }
   summary.num_warnings = static_cast<int>(result.warnings.size());
   return result;

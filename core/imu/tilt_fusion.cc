@@ -6,24 +6,34 @@
 namespace balance::imu {
 namespace {
 
-// One complementary-filter pass over a plane, forward (direction +1) or
-// backward (-1) in time, starting from `start` at its first sample.
-void Pass(const Eigen::VectorXd& acc_tilt, const Eigen::Ref<const Eigen::VectorXd>& rate,
-          const Eigen::Ref<const Eigen::VectorXd>& step, double tau, double start, int direction,
-          Eigen::Ref<Eigen::VectorXd> out) {
-  const Eigen::Index n = acc_tilt.size();
+// The AP and ML planes, filtered together: their recurrences are
+// independent, so one loop over both lets the CPU overlap the latency of
+// one plane's theta chain with the other's. Each plane's arithmetic is
+// exactly that of a pass of its own.
+constexpr int kPlanes = 2;
+
+// One complementary-filter pass over both planes, forward (direction +1) or
+// backward (-1) in time, plane p starting from start[p] at its first sample.
+void Pass(const double* const acc_tilt[kPlanes], const double* const rate[kPlanes],
+          const double* step, Eigen::Index n, double tau, const double start[kPlanes],
+          int direction, double* const out[kPlanes]) {
   const Eigen::Index first = direction > 0 ? 0 : n - 1;
-  double theta = start;
-  out(first) = theta;
+  double theta[kPlanes];
+  for (int p = 0; p < kPlanes; ++p) {
+    theta[p] = start[p];
+    out[p][first] = theta[p];
+  }
   for (Eigen::Index i = 1; i < n; ++i) {
     const Eigen::Index k = direction > 0 ? i : n - 1 - i;
     // theta_k - theta_{k-1} = step(k) rate(k) in both directions.
     const Eigen::Index later = direction > 0 ? k : k + 1;
-    const double dt = step(later);
-    const double predicted = theta + direction * dt * rate(later);
+    const double dt = step[later];
     const double alpha = tau / (tau + dt);
-    theta = acc_tilt(k) + alpha * (predicted - acc_tilt(k));
-    out(k) = theta;
+    for (int p = 0; p < kPlanes; ++p) {
+      const double predicted = theta[p] + direction * dt * rate[p][later];
+      theta[p] = acc_tilt[p][k] + alpha * (predicted - acc_tilt[p][k]);
+      out[p][k] = theta[p];
+    }
   }
 }
 
@@ -31,17 +41,24 @@ void Pass(const Eigen::VectorXd& acc_tilt, const Eigen::Ref<const Eigen::VectorX
 // its start-up error is that of the converged filter, not of one sample;
 // with zero_phase averaged with a backward pass started where the forward
 // pass ends (the same edge trick as forward-backward filtering).
-void FusePlane(const Eigen::VectorXd& acc_tilt, const Eigen::Ref<const Eigen::VectorXd>& rate,
-               const Eigen::Ref<const Eigen::VectorXd>& step, const FusionOptions& options,
-               Eigen::Ref<Eigen::VectorXd> out) {
-  const Eigen::Index n = acc_tilt.size();
+void FusePlanes(const double* const acc_tilt[kPlanes], const double* const rate[kPlanes],
+                const double* step, Eigen::Index n, const FusionOptions& options,
+                double* const out[kPlanes]) {
   const double tau = options.time_constant_s;
-  Eigen::VectorXd backward(n);
-  Pass(acc_tilt, rate, step, tau, acc_tilt(n - 1), -1, backward);
-  Pass(acc_tilt, rate, step, tau, backward(0), +1, out);
+  Eigen::MatrixXd backward(n, kPlanes);
+  double* const back[kPlanes] = {backward.col(0).data(), backward.col(1).data()};
+  double start[kPlanes];
+  for (int p = 0; p < kPlanes; ++p) start[p] = acc_tilt[p][n - 1];
+  Pass(acc_tilt, rate, step, n, tau, start, -1, back);
+  for (int p = 0; p < kPlanes; ++p) start[p] = back[p][0];
+  Pass(acc_tilt, rate, step, n, tau, start, +1, out);
   if (!options.zero_phase) return;
-  Pass(acc_tilt, rate, step, tau, out(n - 1), -1, backward);
-  out = 0.5 * (out + backward);
+  for (int p = 0; p < kPlanes; ++p) start[p] = out[p][n - 1];
+  Pass(acc_tilt, rate, step, n, tau, start, -1, back);
+  for (int p = 0; p < kPlanes; ++p) {
+    Eigen::Map<Eigen::VectorXd> o(out[p], n);
+    o = 0.5 * (o + backward.col(p));
+  }
 }
 
 }  // namespace
@@ -53,15 +70,18 @@ Eigen::MatrixXd FuseTilt(const Eigen::Ref<const Eigen::MatrixXd>& specific_force
   const Eigen::Index n = specific_force.rows();
   Eigen::MatrixXd out(n, 4);
   if (n == 0) return out;
-  Eigen::VectorXd acc_ap(n), acc_ml(n);
+  Eigen::MatrixXd acc(n, kPlanes);  // accelerometer tilt, AP and ML
   for (Eigen::Index k = 0; k < n; ++k) {
-    acc_ap(k) = std::atan2(-specific_force(k, 0), specific_force(k, 2));
-    acc_ml(k) = std::atan2(-specific_force(k, 1), specific_force(k, 2));
+    acc(k, 0) = std::atan2(-specific_force(k, 0), specific_force(k, 2));
+    acc(k, 1) = std::atan2(-specific_force(k, 1), specific_force(k, 2));
     out(k, 2) = angular_rate(k, 1);
     out(k, 3) = -angular_rate(k, 0);
   }
-  FusePlane(acc_ap, out.col(2), step, options, out.col(0));
-  FusePlane(acc_ml, out.col(3), step, options, out.col(1));
+  const double* const acc_tilt[kPlanes] = {acc.col(0).data(), acc.col(1).data()};
+  const double* const rate[kPlanes] = {out.col(2).data(), out.col(3).data()};
+  double* const tilt[kPlanes] = {out.col(0).data(), out.col(1).data()};
+  // Ref<const VectorXd> has unit inner stride (it copies anything else).
+  FusePlanes(acc_tilt, rate, step.data(), n, options, tilt);
   return out;
 }
 

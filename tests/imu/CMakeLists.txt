@@ -2,6 +2,7 @@ bid_add_gtest(imu_tests
   SOURCES
     bad_input_test.cc
     dip_end_to_end_test.cc
+    parallel_trials_test.cc
     single_pendulum_test.cc
     sway_measures_test.cc
     synthetic_imu_test.cc
