@@ -4,8 +4,10 @@
 // a trunk IMU) over gRPC, against an in-process server on loopback. Same-run
 // baseline: IdentifySystem (CR(10) + gains) of the states the assessment
 // derived, also a cache miss. Each call changes one sample by 1e-12 so its
-// cache key is new. Prints p50/p90 in ms, the CPU model and the lag-product
-// kernel the identification used.
+// cache key is new. Also the same request again (a cache hit: receiving
+// and hashing the request, the floor of the default path). Prints
+// p50/p90/p99 in ms, the CPU model and the lag-product kernel the
+// identification used.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -123,6 +125,15 @@ int main(int argc, char** argv) {
     balance::v1::AssessBalanceResponse out;
     return stub->AssessBalance(&ctx, assess, &out).ok() &&
            out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
+  });
+  // The floor of the default path: the last request again is a cache hit,
+  // which receives, canonicalizes and SHA-256-hashes the request like a
+  // miss and computes nothing.
+  balance::bench::ReportLatency("gRPC AssessBalance, same request (cache hit)", n, 1, [&](int) {
+    grpc::ClientContext ctx;
+    balance::v1::AssessBalanceResponse out;
+    return stub->AssessBalance(&ctx, assess, &out).ok() &&
+           out.metadata().cache() == balance::v1::CACHE_STATUS_HIT;
   });
   auto* first_state = identify.mutable_recording()->mutable_trials(0)->mutable_data();
   const double x0 = first_state->Get(0);

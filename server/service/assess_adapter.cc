@@ -1,15 +1,21 @@
 // AssessBalance -> core/imu (IMU alignment, tilt fusion, sway states; the
 // sway measures of Prieto et al. 1996) and the IdentifySystem entry (CR(m),
-// eq. 9 of Lee, Zhang & Hogan 2021, with jackknife errors and, for the
-// double inverted pendulum, the gains of eq. 13). One request carries an
+// eq. 9 of Lee, Zhang & Hogan 2021, or its ML / GMM estimators, with
+// jackknife errors and, for the double inverted pendulum, the gains of
+// eq. 13). One request carries an
 // IMU recording, a COP recording or ready states; the response holds the
 // per-trial sway measures, the identification of the states and the
 // calibration the still window gave.
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "balance/v1/assess.pb.h"
 #include "core/common/check.h"
+#include "core/common/parallel_for.h"
 #include "core/imu/sway_measures.h"
 #include "core/imu/sway_states.h"
 #include "server/service/assess_csv.h"
@@ -30,6 +36,14 @@ namespace imu = balance::imu;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr uint32_t kDefaultLags = 10;  // the paper's m = 10
 constexpr int kMaxSensors = 2;
+// Trials are derived, and their sway measured, on at most two threads: a
+// request's latency halves on two cores, and the server's concurrency
+// limit (one call per core) keeps busy servers from oversubscribing much.
+constexpr unsigned kMaxThreads = 2;
+
+int Threads() {
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads));
+}
 
 // --- validation of what the core cannot know: shapes and limits ---------
 
@@ -97,6 +111,13 @@ void CheckCopShapes(const balance::v1::CopRecording& r, const ServiceLimits& lim
 Status Normalize(AssessBalanceRequest* r, const ServiceLimits& limits) {
   Violations v;
   if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
+  if (r->estimator() == balance::v1::ESTIMATOR_UNSPECIFIED) {
+    r->set_estimator(balance::v1::ESTIMATOR_CR);
+  }
+  if (r->estimator() != balance::v1::ESTIMATOR_CR && r->estimator() != balance::v1::ESTIMATOR_ML &&
+      r->estimator() != balance::v1::ESTIMATOR_GMM) {
+    v.Add("estimator", "must be ESTIMATOR_CR, ESTIMATOR_ML or ESTIMATOR_GMM");
+  }
   switch (r->source_case()) {
     case AssessBalanceRequest::kImu:
       CheckImuShapes(r->imu(), limits, &v);
@@ -187,11 +208,8 @@ imu::SensorAxis ToCore(balance::v1::SensorAxis a) {
 
 // N x 3 row-major values as a matrix.
 Eigen::MatrixXd Rows3(const google::protobuf::RepeatedField<double>& values) {
-  Eigen::MatrixXd m(values.size() / 3, 3);
-  for (Eigen::Index t = 0; t < m.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) m(t, k) = values[static_cast<int>(3 * t + k)];
-  }
-  return m;
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      values.data(), values.size() / 3, 3);
 }
 
 imu::ImuRecording ToCore(const balance::v1::ImuRecording& r) {
@@ -267,8 +285,10 @@ struct SwayData {
 };
 
 SwayData FromImu(const balance::v1::ImuRecording& r, AssessBalanceResponse* out) {
-  const imu::SwayStatesResult derived = RunStage("imu.", [&] {
-    return imu::DeriveSwayStates(ToCore(r), OptionsOf(r));
+  imu::SwayStatesResult derived = RunStage("imu.", [&] {
+    imu::ImuOptions options = OptionsOf(r);
+    options.threads = Threads();
+    return imu::DeriveSwayStates(ToCore(r), options);
   });
   SwayData d;
   d.double_pendulum = derived.model == imu::SwayModel::kDoubleInvertedPendulum;
@@ -283,8 +303,8 @@ SwayData FromImu(const balance::v1::ImuRecording& r, AssessBalanceResponse* out)
     if (imu::IsUpperBodyPlacement(ToCore(sensors[j].placement()))) upper = j;
   }
   for (size_t i = 0; i < derived.trials.size(); ++i) {
-    const imu::SwayTrialStates& t = derived.trials[i];
-    d.states.push_back(t.states);
+    imu::SwayTrialStates& t = derived.trials[i];
+    d.states.push_back(std::move(t.states));
     d.sway.push_back(t.segment_tilt[upper].leftCols(2) * kDegPerRad);
     for (size_t j = 0; j < t.calibration.size(); ++j) {
       const imu::SensorCalibration& c = t.calibration[j];
@@ -389,32 +409,11 @@ Status ForSource(Status s, const AssessBalanceRequest& r) {
   return Status(s.code(), s.message(), std::move(violations));
 }
 
-Status Compute(const AssessBalanceRequest& r, AssessBalanceResponse* out,
-               const CallContext& ctx) {
-  SwayData d = r.has_imu() ? FromImu(r.imu(), out)
-               : r.has_cop() ? FromCop(r.cop())
-                             : FromStates(r.states());
-  out->set_model(d.model);
-  for (const std::string& name : d.state_names) out->add_state_names(name);
-
-  const std::string trials = TrialsPath(r);
-  for (size_t i = 0; i < d.sway.size(); ++i) {
-    if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
-    const imu::SwayMeasures m = RunStage(Index(trials, i) + ".", [&] {
-      return imu::ComputeSwayMeasures(d.sway[i], d.sample_period);
-    });
-    auto* s = out->add_sway();
-    FillAxis(m.ap, s->mutable_ap());
-    FillAxis(m.ml, s->mutable_ml());
-    FillAxis(m.resultant, s->mutable_resultant());
-    s->set_confidence_ellipse_area(m.confidence_ellipse_area);
-    s->set_sample_count(static_cast<uint32_t>(m.num_samples));
-    s->set_duration_s(m.duration_s);
-    s->set_unit(d.sway_unit);
-  }
-
-  // CR(m) through the IdentifySystem entry itself, so AssessBalance and
-  // IdentifySystem give the same estimate for the same states.
+// The states as an IdentifySystem request: the estimator through the
+// IdentifySystem entry itself, so AssessBalance and IdentifySystem give the
+// same estimate for the same states.
+balance::v1::IdentifySystemRequest IdentificationRequest(const AssessBalanceRequest& r,
+                                                         const SwayData& d) {
   balance::v1::IdentifySystemRequest id;
   auto* rec = id.mutable_recording();
   rec->set_channel_count(static_cast<uint32_t>(d.states.front().cols()));
@@ -422,13 +421,11 @@ Status Compute(const AssessBalanceRequest& r, AssessBalanceResponse* out,
   for (const std::string& name : d.state_names) rec->add_channel_names(name);
   for (const Eigen::MatrixXd& x : d.states) {
     auto* data = rec->add_trials()->mutable_data();
-    data->Reserve(static_cast<int>(x.size()));
-    for (Eigen::Index t = 0; t < x.rows(); ++t) {
-      for (Eigen::Index k = 0; k < x.cols(); ++k) data->AddAlreadyReserved(x(t, k));
-    }
+    data->Resize(static_cast<int>(x.size()), 0.0);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        data->mutable_data(), x.rows(), x.cols()) = x;
   }
-  if (r.return_states()) *out->mutable_states() = *rec;
-  id.set_estimator(balance::v1::ESTIMATOR_CR);
+  id.set_estimator(r.estimator());
   id.set_max_lag(r.max_lag());
   id.set_jackknife(d.states.size() >= 2);
   if (d.double_pendulum) {
@@ -436,15 +433,67 @@ Status Compute(const AssessBalanceRequest& r, AssessBalanceResponse* out,
     if (r.has_double_pendulum()) *plant->mutable_double_pendulum() = r.double_pendulum();
     plant->set_discretization(balance::v1::DISCRETIZATION_SEMI_IMPLICIT_EULER);
   }
+  return id;
+}
+
+void FillSway(const imu::SwayMeasures& m, const std::string& unit, balance::v1::SwayMeasures* s) {
+  FillAxis(m.ap, s->mutable_ap());
+  FillAxis(m.ml, s->mutable_ml());
+  FillAxis(m.resultant, s->mutable_resultant());
+  s->set_confidence_ellipse_area(m.confidence_ellipse_area);
+  s->set_sample_count(static_cast<uint32_t>(m.num_samples));
+  s->set_duration_s(m.duration_s);
+  s->set_unit(unit);
+}
+
+Status Compute(const AssessBalanceRequest& r, AssessBalanceResponse* out,
+               const CallContext& ctx) {
+  SwayData d = r.has_imu() ? FromImu(r.imu(), out)
+               : r.has_cop() ? FromCop(r.cop())
+                             : FromStates(r.states());
+  out->set_model(d.model);
+  for (const std::string& name : d.state_names) out->add_state_names(name);
+  out->set_estimator(r.estimator());
+  balance::v1::IdentifySystemRequest id = IdentificationRequest(r, d);
+  if (r.return_states()) *out->mutable_states() = id.recording();
   static const MethodSpec identify = IdentifySystemMethod();
-  Status s = identify.normalize(&id, ServiceLimits{});
-  if (s.ok()) s = ComputeWithFieldErrors(identify, id, out->mutable_identification(), ctx);
-  if (!s.ok()) return ForSource(std::move(s), r);
+  Status identified = identify.normalize(&id, ServiceLimits{});
+  if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
+
+  // The identification and each trial's sway measures are independent
+  // tasks sharing the threads (the identification, the longest, first);
+  // each writes only its own slot. Errors are reported as a serial run
+  // would: the first trial's sway error, then the identification's.
+  const std::string trials = TrialsPath(r);
+  const int count = static_cast<int>(d.sway.size());
+  std::vector<imu::SwayMeasures> measures(d.sway.size());
+  std::vector<std::exception_ptr> errors(d.sway.size() + 1);  // trials, then identification
+  balance::v1::IdentifySystemResponse* identification = out->mutable_identification();
+  ParallelFor(count + 1, Threads(), [&](int task) {
+    const size_t slot = task == 0 ? d.sway.size() : static_cast<size_t>(task - 1);
+    try {
+      if (task == 0) {
+        if (identified.ok()) identified = ComputeWithFieldErrors(identify, id, identification, ctx);
+        return;
+      }
+      measures[slot] = RunStage(Index(trials, slot) + ".", [&] {
+        return imu::ComputeSwayMeasures(d.sway[slot], d.sample_period);
+      });
+    } catch (...) {
+      errors[slot] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  if (ctx.IsCancelled()) return Status(Code::kCancelled, "cancelled");
+  for (const imu::SwayMeasures& m : measures) FillSway(m, d.sway_unit, out->add_sway());
+  if (!identified.ok()) return ForSource(std::move(identified), r);
   // The identification's warnings (e.g. few samples for m) are the
   // assessment's; its metadata is otherwise the outer response's.
-  auto* inner = out->mutable_identification()->mutable_metadata();
+  auto* inner = identification->mutable_metadata();
   for (const std::string& w : inner->warnings()) out->mutable_metadata()->add_warnings(w);
-  out->mutable_identification()->clear_metadata();
+  identification->clear_metadata();
   return Status::Ok();
 }
 
