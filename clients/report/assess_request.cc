@@ -191,7 +191,11 @@ void AssessFlags::Add(CLI::App& app) {
       ->check(PositiveNumber())->group("Calibration");
   app.add_option("--hip-height-m", hip_height_m_, "two sensors: hip height above the ankle (m)")
       ->check(PositiveNumber())->group("Calibration");
-  app.add_option("--lag", max_lag_, "CR(m)'s m (default 10)");
+  app.add_option("--lag", max_lag_, "CR(m)'s m (default 10; ML: the lags of its CR start, GMM: the lag equations)");
+  app.add_option("--estimator", estimator_,
+                 "closed-loop estimator: cr (CR(m), Lee 2021 eq. 9; default), ml (maximum likelihood by EM), "
+                 "gmm (two-step GMM)")
+      ->check(CLI::IsMember({"cr", "ml", "gmm"}));
   app.add_option("--body-mass-kg", body_mass_kg_, "double pendulum gains: body mass (with --body-height-m)")
       ->check(PositiveNumber());
   app.add_option("--body-height-m", body_height_m_, "double pendulum gains: body height")->check(PositiveNumber());
@@ -217,6 +221,9 @@ v1::AssessBalanceRequest AssessFlags::MakeRequest(const std::vector<std::string>
 
   v1::AssessBalanceRequest request;
   if (max_lag_ != 0) request.set_max_lag(max_lag_);
+  if (estimator_ == "cr") request.set_estimator(v1::ESTIMATOR_CR);
+  if (estimator_ == "ml") request.set_estimator(v1::ESTIMATOR_ML);
+  if (estimator_ == "gmm") request.set_estimator(v1::ESTIMATOR_GMM);
   if (return_states) request.set_return_states(true);
   if (bypass_cache_) request.mutable_options()->set_bypass_cache(true);
   if ((body_mass_kg_ > 0) != (body_height_m_ > 0)) {

@@ -62,6 +62,7 @@ class AssessFlags {
   bool allow_not_still_ = false;
   double fusion_time_constant_s_ = 0.0, hip_height_m_ = 0.0;
   uint32_t max_lag_ = 0;
+  std::string estimator_;  ///< "" (the server's default, CR), cr, ml or gmm
   double body_mass_kg_ = 0.0, body_height_m_ = 0.0;
   bool bypass_cache_ = false;
 };

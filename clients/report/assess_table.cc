@@ -41,6 +41,14 @@ std::vector<std::string> AxisRow(const std::string& trial, const std::string& ax
           FormatNumber(a.median_power_frequency_hz(), 3)};
 }
 
+const char* EstimatorName(v1::Estimator e) {
+  switch (e) {
+    case v1::ESTIMATOR_ML: return "maximum likelihood (EM)";
+    case v1::ESTIMATOR_GMM: return "two-step GMM";
+    default: return "CR(m) (Lee, Zhang & Hogan 2021, eq. 9)";
+  }
+}
+
 }  // namespace
 
 std::string FormatNumber(double value, int digits) {
@@ -96,8 +104,20 @@ void PrintAssessTable(const v1::AssessBalanceResponse& r, std::ostream& out) {
   if (r.has_identification()) {
     const v1::IdentifySystemResponse& id = r.identification();
     const v1::IdentificationDiagnostics& d = id.diagnostics();
-    out << "\nClosed loop, CR(m) (Lee, Zhang & Hogan 2021, eq. 9): lag " << d.lag_used() << ", "
+    out << "\nClosed loop, " << EstimatorName(r.estimator()) << ": lag " << d.lag_used() << ", "
         << d.sample_count() << " samples\n";
+    if (r.estimator() == v1::ESTIMATOR_ML) {
+      const v1::IterativeEstimateSummary& it = id.iterative();
+      out << "EM: " << it.iterations() << " steps, " << (it.converged() ? "converged" : "NOT converged")
+          << ", log-likelihood " << FormatNumber(it.log_likelihood(), 8) << "\nsensor noise SD";
+      for (int i = 0; i < it.measurement_noise_sd_size(); ++i) {
+        out << " " << (i < r.state_names_size() ? r.state_names(i) + " " : "")
+            << FormatNumber(it.measurement_noise_sd(i), 3);
+      }
+      out << "\n";
+    } else if (r.estimator() == v1::ESTIMATOR_GMM) {
+      out << "Hansen's J " << FormatNumber(id.iterative().j_statistic()) << "\n";
+    }
     std::vector<std::vector<std::string>> rows = {{"eigenvalue", "per sample", "modulus"}};
     for (int i = 0; i < d.eigenvalues_size(); ++i) {
       const v1::Complex& e = d.eigenvalues(i);

@@ -207,6 +207,10 @@ constexpr Name<balance::v1::StillWindow::Mode> kStillModes[] = {
     {"whole", balance::v1::StillWindow::MODE_WHOLE_TRIAL},
     {"given", balance::v1::StillWindow::MODE_GIVEN},
     {"detect", balance::v1::StillWindow::MODE_DETECT}};
+constexpr Name<balance::v1::Estimator> kEstimators[] = {
+    {"cr", balance::v1::ESTIMATOR_CR},
+    {"ml", balance::v1::ESTIMATOR_ML},
+    {"gmm", balance::v1::ESTIMATOR_GMM}};
 
 Status ParseNumber(const QueryParams& params, const std::string& key, double* out) {
   const std::optional<std::string> v = Param(params, key);
@@ -371,6 +375,10 @@ Status DecodeAssessCsv(std::string_view body, const QueryParams& params,
     return Status::InvalidField("max_lag", "must be a whole number in [0, 1000]");
   }
   r->set_max_lag(static_cast<uint32_t>(lags));
+  balance::v1::Estimator estimator = balance::v1::ESTIMATOR_UNSPECIFIED;  // CR
+  s = ParseEnum(params, "estimator", kEstimators, false, &estimator);
+  if (!s.ok()) return s;
+  r->set_estimator(estimator);
   r->set_return_states(Param(params, "return_states").value_or("") == "true");
   return Status::Ok();
 }

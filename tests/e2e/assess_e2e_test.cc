@@ -190,6 +190,62 @@ TEST_F(AssessE2e, ReadyStatesGiveTheSameIdentificationAsIdentifySystem) {
   EXPECT_EQ(out.sway(0).unit(), "deg");
 }
 
+// The gain error of an assessment's identification against the LQR gain
+// the recording was simulated with.
+double GainError(const DipRecording& d, const AssessBalanceResponse& out) {
+  return control::RelativeSpectralError(d.paper.lqr.K,
+                                        ToEigen(out.identification().controller_gain()));
+}
+
+TEST_F(AssessE2e, MaximumLikelihoodOnTheImuStatesIsNoWorseThanCr10) {
+  const DipRecording& d = Dip();
+  AssessBalanceRequest cr = d.request;
+  cr.set_return_states(false);
+  AssessBalanceRequest ml = cr;
+  ml.set_estimator(balance::v1::ESTIMATOR_ML);
+  grpc::ClientContext ctx;
+  AssessBalanceResponse cr_out;
+  ASSERT_TRUE(stub_->AssessBalance(&ctx, cr, &cr_out).ok());
+  EXPECT_EQ(cr_out.estimator(), balance::v1::ESTIMATOR_CR);  // the default
+  EXPECT_FALSE(cr_out.identification().has_iterative());
+  const AssessBalanceResponse ml_out = Both(&Stub::AssessBalance, kRoute, ml);
+  ASSERT_EQ(ml_out.estimator(), balance::v1::ESTIMATOR_ML);
+  ASSERT_EQ(ml_out.identification().controller_gain().rows(), 2u);
+  EXPECT_EQ(ml_out.identification().controller_gain_standard_error().data_size(), 8);
+
+  // The estimator changes the identification only: the same states, so
+  // the same sway measures and calibration bit for bit.
+  ASSERT_EQ(ml_out.sway_size(), cr_out.sway_size());
+  for (int i = 0; i < ml_out.sway_size(); ++i) {
+    EXPECT_EQ(ml_out.sway(i).SerializeAsString(), cr_out.sway(i).SerializeAsString()) << i;
+  }
+  ASSERT_EQ(ml_out.calibration_size(), cr_out.calibration_size());
+  EXPECT_EQ(ml_out.calibration(3).SerializeAsString(), cr_out.calibration(3).SerializeAsString());
+
+  // The iterative summary: EM converged, one sensor-noise SD per state.
+  // The derived angles are within 0.2 deg RMS of the truth (the first
+  // test), so the white part ML attributes to the sensors is below that.
+  const balance::v1::IterativeEstimateSummary& it = ml_out.identification().iterative();
+  EXPECT_TRUE(it.converged()) << it.iterations() << " EM steps";
+  EXPECT_GT(it.iterations(), 0u);
+  ASSERT_EQ(it.measurement_noise_sd_size(), 4);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_GE(it.measurement_noise_sd(c), 0.0) << c;
+    EXPECT_LT(it.measurement_noise_sd(c), 0.2 * kDeg) << c;
+  }
+
+  // ML models the states' errors as white sensor noise and so removes the
+  // bias CR(10) is left with (the lag-m instruments only partly remove
+  // the filter's coloured errors): on this recording its gain error must
+  // not exceed CR(10)'s. The 10 % margin is the jackknife's scale: the
+  // gain SEs are ~10 % of the large gains, so two estimators within 10 %
+  // of each other are indistinguishable on five trials.
+  const double e_cr = GainError(d, cr_out), e_ml = GainError(d, ml_out);
+  std::printf("e_K on the IMU states: CR(10) %.4f, ML %.4f (%u EM steps)\n", e_cr, e_ml,
+              it.iterations());
+  EXPECT_LE(e_ml, 1.10 * e_cr);
+}
+
 // Reads a whitespace-separated numeric table with one header line.
 std::vector<std::vector<double>> ReadColumns(const std::filesystem::path& path, int skip_lines,
                                              std::vector<std::string>* header) {
@@ -358,6 +414,48 @@ TEST_F(AssessE2e, CsvUploadErrorsNameTheColumnAndLine) {
     EXPECT_NE(v[0].second.find(p.text), std::string::npos) << v[0].second;
     EXPECT_EQ(res->body.find("zz"), std::string::npos) << "echoed a value";
   }
+}
+
+TEST_F(AssessE2e, GmmFillsHansensJAndAnUnofferedEstimatorNamesTheField) {
+  AssessBalanceRequest r = SmallImu();
+  r.set_estimator(balance::v1::ESTIMATOR_GMM);
+  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kRoute, r);
+  EXPECT_EQ(out.estimator(), balance::v1::ESTIMATOR_GMM);
+  EXPECT_GT(out.identification().iterative().j_statistic(), 0.0);
+  EXPECT_EQ(out.identification().closed_loop().rows(), 4u);
+  for (balance::v1::Estimator e : {balance::v1::ESTIMATOR_MVAR, balance::v1::ESTIMATOR_OLS,
+                                   static_cast<balance::v1::Estimator>(99)}) {
+    SCOPED_TRACE(static_cast<int>(e));
+    r.set_estimator(e);
+    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "estimator");
+  }
+}
+
+TEST_F(AssessE2e, CsvEstimatorParameterChoosesTheEstimatorOrNamesItself) {
+  std::string csv = "ax,ay,az,gx,gy,gz\n";
+  control::NormalRng rng(3);
+  for (int t = 0; t < 600; ++t) {
+    csv += std::to_string(0.01 * rng.Next()) + "," + std::to_string(0.01 * rng.Next()) + ",9.81," +
+           std::to_string(0.001 * rng.Next()) + "," + std::to_string(0.001 * rng.Next()) + "," +
+           std::to_string(0.001 * rng.Next()) + "\n";
+  }
+  const std::string base = std::string(kRoute) +
+                           "?sample_period_s=0.01&placement=trunk&acc=ax,ay,az&gyr=gx,gy,gz"
+                           "&acc_unit=m/s2&gyr_unit=rad/s&up_axis=%2Bz&anterior_axis=%2Bx";
+  auto res = rest_->Post(base + "&estimator=gmm", csv, "text/csv");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body.substr(0, 400);
+  AssessBalanceResponse out;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(res->body, &out).ok());
+  EXPECT_EQ(out.estimator(), balance::v1::ESTIMATOR_GMM);
+  EXPECT_TRUE(out.identification().has_iterative());
+  res = rest_->Post(base + "&estimator=kalman", csv, "text/csv");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  const auto v = RestFieldViolations(res->body);
+  ASSERT_FALSE(v.empty()) << res->body;
+  EXPECT_EQ(v[0].first, "estimator");
+  EXPECT_NE(v[0].second.find("cr, ml, gmm"), std::string::npos) << v[0].second;
 }
 
 }  // namespace
