@@ -7,7 +7,7 @@
 // cache key is new. Also the same request again (a cache hit: receiving
 // and hashing the request, the floor of the default path). Prints
 // p50/p90/p99 in ms, the CPU model and the lag-product kernel the
-// identification used.
+// identification used. Usage: bench_assess_latency [calls [response-file]].
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -113,6 +113,10 @@ int main(int argc, char** argv) {
     grpc::ClientContext ctx;
     balance::v1::AssessBalanceResponse out;
     if (!stub->AssessBalance(&ctx, with_states, &out).ok()) return 1;
+    if (argc > 2) {  // the response without its metadata, to compare builds byte for byte
+      out.clear_metadata();
+      std::ofstream(argv[2], std::ios::binary) << out.SerializeAsString();
+    }
     *identify.mutable_recording() = out.states();
     identify.set_jackknife(true);
     identify.mutable_plant();

@@ -181,5 +181,31 @@ TEST(AssessInputTest, UnitsAreNeverGuessed) {
   EXPECT_NE(clash.err.find("drop the flag"), std::string::npos) << clash.err;
 }
 
+TEST(AssessInputTest, EstimatorFlagGoesIntoTheRequestOrIsRefused) {
+  TempDir work;
+  std::string csv = "ax,ay,az,gx,gy,gz\n";
+  for (int i = 0; i < 200; ++i) csv += "9.81,0.1,0.2,0.01,0.0,0.0\n";
+  const std::string file = work.File("imu.csv", csv);
+  const std::vector<std::string> base = {"--grpc", "127.0.0.1:1", "assess", "--sample-period", "0.01",
+                                         "--acc", "ax,ay,az", "--acc-unit", "m/s^2", "--gyr", "gx,gy,gz",
+                                         "--gyr-unit", "rad/s", "--placement", "lower_back"};
+  // The request is written before the (unreachable) server is called.
+  for (const auto& [flag, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"ml", "ESTIMATOR_ML"}, {"gmm", "ESTIMATOR_GMM"}, {"cr", "ESTIMATOR_CR"}}) {
+    std::vector<std::string> args = base;
+    const std::string out = work.Path("request-" + flag + ".json");
+    args.insert(args.end(), {"--estimator", flag, "--request-out", out, file});
+    Cli(work, args);
+    std::ifstream in(out);
+    ASSERT_TRUE(in) << flag;
+    EXPECT_EQ(nlohmann::json::parse(in).at("estimator"), expected) << flag;
+  }
+  std::vector<std::string> bad = base;
+  bad.insert(bad.end(), {"--estimator", "kalman", file});
+  const RunResult r = Cli(work, bad);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--estimator"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace balance::clients
