@@ -66,9 +66,46 @@ double Diameter(const Eigen::VectorXd& ap, const Eigen::VectorXd& ml) {
   return std::sqrt(best);
 }
 
-void FrequencyMeasures(const Eigen::VectorXd& x, int segment, double dt, const SwayMeasureOptions& o,
-                       AxisSwayMeasures* out) {
-  const Eigen::VectorXd psd = WelchPsd(x, segment, dt);
+// The periodic Hann window and FFT plan of one segment length, built once
+// for the three spectra of a trial (a plan's twiddles do not depend on the
+// data, so sharing it changes no bit of the result).
+struct WelchPlan {
+  explicit WelchPlan(int segment_samples) : window(segment_samples) {
+    const int L = segment_samples;
+    for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * kPi * k / L);
+    window_power = window.squaredNorm();
+  }
+  Eigen::VectorXd window;
+  double window_power = 0.0;
+  Eigen::FFT<double> fft;
+};
+
+Eigen::VectorXd WelchPsdWith(WelchPlan* plan, const Eigen::Ref<const Eigen::VectorXd>& x,
+                             double sample_period) {
+  const Eigen::VectorXd& window = plan->window;
+  const int L = static_cast<int>(window.size());
+  const Eigen::Index n = x.size();
+  const int hop = std::max(1, L / 2);
+  Eigen::VectorXd psd = Eigen::VectorXd::Zero(L / 2 + 1);
+  std::vector<double> buffer(L);
+  std::vector<std::complex<double>> spectrum;
+  int segments = 0;
+  for (Eigen::Index start = 0; start + L <= n; start += hop) {
+    const double mean = x.segment(start, L).mean();
+    for (int k = 0; k < L; ++k) buffer[k] = (x(start + k) - mean) * window(k);
+    plan->fft.fwd(spectrum, buffer);
+    for (int k = 0; k <= L / 2; ++k) psd(k) += std::norm(spectrum[k]);
+    ++segments;
+  }
+  psd *= sample_period / (plan->window_power * std::max(segments, 1));
+  for (int k = 1; k < (L + 1) / 2; ++k) psd(k) *= 2.0;  // one-sided: not DC or Nyquist
+  return psd;
+}
+
+void FrequencyMeasures(const Eigen::VectorXd& x, WelchPlan* plan, double dt,
+                       const SwayMeasureOptions& o, AxisSwayMeasures* out) {
+  const int segment = static_cast<int>(plan->window.size());
+  const Eigen::VectorXd psd = WelchPsdWith(plan, x, dt);
   const double df = 1.0 / (segment * dt);
   double power = 0.0, moment = 0.0;
   std::vector<std::pair<double, double>> bins;  // (f, P) in the band
@@ -124,27 +161,8 @@ double FQuantileTwoDof(double confidence, double nu) {
 
 Eigen::VectorXd WelchPsd(const Eigen::Ref<const Eigen::VectorXd>& x, int segment_samples,
                          double sample_period) {
-  const int L = segment_samples;
-  const Eigen::Index n = x.size();
-  Eigen::VectorXd window(L);
-  for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * kPi * k / L);  // periodic Hann
-  const double window_power = window.squaredNorm();
-  const int hop = std::max(1, L / 2);
-  Eigen::VectorXd psd = Eigen::VectorXd::Zero(L / 2 + 1);
-  Eigen::FFT<double> fft;
-  std::vector<double> buffer(L);
-  std::vector<std::complex<double>> spectrum;
-  int segments = 0;
-  for (Eigen::Index start = 0; start + L <= n; start += hop) {
-    const double mean = x.segment(start, L).mean();
-    for (int k = 0; k < L; ++k) buffer[k] = (x(start + k) - mean) * window(k);
-    fft.fwd(spectrum, buffer);
-    for (int k = 0; k <= L / 2; ++k) psd(k) += std::norm(spectrum[k]);
-    ++segments;
-  }
-  psd *= sample_period / (window_power * std::max(segments, 1));
-  for (int k = 1; k < (L + 1) / 2; ++k) psd(k) *= 2.0;  // one-sided: not DC or Nyquist
-  return psd;
+  WelchPlan plan(segment_samples);
+  return WelchPsdWith(&plan, x, sample_period);
 }
 
 SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& samples,
@@ -204,9 +222,10 @@ SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& sample
   m.confidence_ellipse_area =
       2.0 * kPi * m.f_quantile * std::sqrt(std::max(0.0, s_ap * s_ml - s_apml * s_apml));
 
-  FrequencyMeasures(ap, segment, sample_period, options, &m.ap);
-  FrequencyMeasures(ml, segment, sample_period, options, &m.ml);
-  FrequencyMeasures(rd, segment, sample_period, options, &m.resultant);
+  WelchPlan plan(segment);
+  FrequencyMeasures(ap, &plan, sample_period, options, &m.ap);
+  FrequencyMeasures(ml, &plan, sample_period, options, &m.ml);
+  FrequencyMeasures(rd, &plan, sample_period, options, &m.resultant);
   return m;
 }
 
