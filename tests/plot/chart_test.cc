@@ -1,4 +1,4 @@
-// The SVG chart helper: nice-number ticks checked against their definition
+// The chart writer: nice-number ticks checked against their definition
 // (steps 1, 2, 5 x 10^k covering the data) by brute force, tick labels, and
 // the layout rules of a rendered chart (legend above the plot, tick labels
 // inside the canvas and apart from each other).
@@ -8,9 +8,9 @@
 #include <random>
 #include <regex>
 
-#include "clients/report/svg_chart.h"
+#include "core/plot/chart.h"
 
-namespace balance::clients::svg {
+namespace balance::plot {
 namespace {
 
 // Is `step` 1, 2 or 5 times a power of ten? (relative 1e-9: float steps)
@@ -106,5 +106,37 @@ TEST(RenderChartTest, LegendAboveThePlotAndLabelsApart) {
   EXPECT_NE(s.find("<polyline"), std::string::npos);
 }
 
+TEST(RenderChartTest, FixedRangeClipsAndErrorBarsAndNoNonFiniteText) {
+  Chart c;
+  c.x_label = "a";
+  c.y_label = "error <x> & co";
+  c.y_range = AxisRange{-1.0, 1.0};
+  Series s;
+  s.label = "CR & co";
+  s.x = {-0.5, 0.0, 0.5};
+  s.y = {0.1, NAN, 25.0};  // 25 lies outside the fixed range: clipped, not rescaled
+  s.y_error = {0.05, 0.05, 0.05};
+  c.series.push_back(s);
+  const std::string svg = RenderChart(c);
+  EXPECT_EQ(svg.find("nan"), std::string::npos) << "non-finite points are skipped";
+  EXPECT_NE(svg.find("CR &amp; co"), std::string::npos);
+  EXPECT_NE(svg.find("error &lt;x&gt; &amp; co"), std::string::npos);
+  // Two finite points with error bars; the y ticks stay inside [-1, 1].
+  size_t bars = 0;
+  for (size_t at = svg.find("class=\"error-bar\""); at != std::string::npos; at = svg.find("class=\"error-bar\"", at + 1)) ++bars;
+  EXPECT_EQ(bars, 2u);
+  const std::regex ytick("class=\"y-tick\"[^>]*>([^<]*)</text>");
+  int ticks = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), ytick); it != std::sregex_iterator(); ++it) {
+    std::string label = (*it)[1];
+    if (label.rfind("\u2212", 0) == 0) label = "-" + label.substr(3);
+    EXPECT_LE(std::fabs(std::stod(label)), 1.0 + 1e-12) << label;
+    ++ticks;
+  }
+  EXPECT_GE(ticks, 3);
+  // Equal input, equal text (the server caches the chart).
+  EXPECT_EQ(svg, RenderChart(c));
+}
+
 }  // namespace
-}  // namespace balance::clients::svg
+}  // namespace balance::plot
