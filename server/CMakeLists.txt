@@ -30,7 +30,7 @@ add_library(bid_server_service STATIC
   service/assess_csv.cc)
 target_link_libraries(bid_server_service PUBLIC
   bid_proto bid_storage bid_common nlohmann_json::nlohmann_json
-  bid_identification bid_control bid_delay bid_recovery bid_strategy bid_imu)
+  bid_identification bid_control bid_delay bid_recovery bid_strategy bid_imu bid_plot)
 
 add_library(bid_server_transport STATIC
   transport/access_log.cc

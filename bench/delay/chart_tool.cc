@@ -12,8 +12,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "bench/delay/svg_chart.h"
 #include "core/delay/delayed_pd.h"
+#include "core/plot/stability_chart.h"
 
 using namespace balance::delay;
 
@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
                 ToString(set), s1.gamma_nominal, s1.gamma_worst, s2.gamma_nominal,
                 s2.gamma_worst);
   }
-  // Chart (Fig. 3 layout): boundary, gamma* / 3 and 2 gamma* / 3 contours,
-  // separation line, markers.
+  // Chart (Fig. 3 layout): boundary, gamma_1 shading, gamma* / 3 and
+  // 2 gamma* / 3 contours, separation line, markers.
   const StabilityBoundary boundary = ComputeStabilityBoundary(plant, 400);
   double p_max = 0, d_max = 0;
   for (const ChartPoint& q : boundary.hopf_curve) {
@@ -86,27 +86,33 @@ int main(int argc, char** argv) {
   std::printf("gamma1 grid %dx%d: %.1f ms, %d cold starts, %d uncertified\n", n, n,
               std::chrono::duration<double, std::milli>(t1 - t0).count(),
               grid.cold_starts, grid.uncertified);
-  bench::ChartSpec spec;
-  spec.p_min = 0;
-  spec.p_max = p_max;
-  spec.d_min = 0;
-  spec.d_max = d_max;
-  char title[160];
-  std::snprintf(title, sizeof title, "a = %.3f 1/s^2, tau = %.3f s", a, tau);
-  spec.title = title;
-  spec.lines.push_back({boundary.hopf_curve, "black", 2.5, false});
-  spec.lines.push_back({boundary.static_segment, "black", 2.5, false});
-  for (double f : {1.0 / 3.0, 2.0 / 3.0})
-    for (const Polyline& c :
-         ExtractContourLines(ps, ds, grid.gamma1, f * star.gamma))
-      spec.lines.push_back({c, "black", 0.8, false});
+  const auto curve = [](const Polyline& line) {
+    balance::plot::GainCurve c;
+    for (const ChartPoint& q : line) c.p.push_back(q.p), c.d.push_back(q.d);
+    return c;
+  };
+  balance::plot::StabilityChartData chart;
+  chart.a_per_s2 = a;
+  chart.tau_s = tau;
+  chart.static_segment = curve(boundary.static_segment);
+  chart.hopf_curve = curve(boundary.hopf_curve);
   const SeparationLine line = ComputeSeparationLine(plant, 200);
-  spec.lines.push_back({line.LowerPolyline(), "black", 1.5, true});
-  spec.lines.push_back({line.UpperPolyline(), "green", 1.5, true});
-  spec.markers.push_back({{star.p, star.d}, "black", "(p*, d*)"});
-  spec.markers.push_back({{hat.p, hat.d}, "green", "(p^, d^)"});
-  spec.markers.push_back({{p_bar, d_bar}, "red", "mean"});
-  std::ofstream(out_path) << bench::RenderSvg(spec);
+  chart.separation_lower = curve(line.LowerPolyline());
+  chart.separation_upper = curve(line.UpperPolyline());
+  balance::plot::Gamma1Grid shading{{ps.data(), ps.data() + n}, {ds.data(), ds.data() + n}, {}};
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) shading.gamma1.push_back(grid.gamma1(j, i));  // rows = d
+  chart.gamma1 = shading;
+  for (double f : {1.0 / 3.0, 2.0 / 3.0}) {
+    balance::plot::Gamma1Contour contour{f * star.gamma, {}};
+    for (const Polyline& c : ExtractContourLines(ps, ds, grid.gamma1, f * star.gamma))
+      contour.lines.push_back(curve(c));
+    chart.contours.push_back(contour);
+  }
+  chart.fastest = balance::plot::GainPoint{star.p, star.d};
+  chart.closest = balance::plot::GainPoint{hat.p, hat.d};
+  chart.measured = balance::plot::GainPoint{p_bar, d_bar};
+  std::ofstream(out_path) << balance::plot::RenderStabilityChart(chart);
   std::printf("wrote %s\n", out_path);
   return 0;
 }

@@ -18,6 +18,20 @@ std::string Pretty(double v) {
 
 std::string F(double v) { return CsvTable::Format(v); }
 
+// The zero-error reference: a dashed grey line over the series' x extent.
+plot::Series ZeroLine(const std::vector<plot::Series>& series) {
+  plot::Series zero;
+  zero.color = "#888888";
+  zero.dashed = true;
+  zero.width = 1.0;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const plot::Series& s : series) {
+    for (double x : s.x) lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  if (lo <= hi) zero.x = {lo, hi}, zero.y = {0.0, 0.0};
+  return zero;
+}
+
 }  // namespace
 
 CsvTable Figure1Csv(const std::vector<ScalarCellResult>& results) {
@@ -46,15 +60,13 @@ Figure Figure1Svg(const std::vector<ScalarCellResult>& results) {
     }
   }
   for (double s : sigmas) {
-    LinePanel p;
+    plot::Chart p;
     p.title = "sigma_r = " + Pretty(s);
     p.x_label = "a";
     p.y_label = "a_hat - a";
-    p.y_min = -1.0;  // CR(1) blows up near a = 0; keep the other curves readable
-    p.y_max = 1.0;
-    p.reference_y = 0.0;
+    p.y_range = plot::AxisRange{-1.0, 1.0};  // CR(1) blows up near a = 0; keep the other curves readable
     for (size_t j = 0; j < methods.size(); ++j) {
-      Series series;
+      plot::Series series;
       series.label = methods[j];
       series.color = kPalette[j % 6];
       for (const ScalarCellResult& r : results) {
@@ -66,6 +78,7 @@ Figure Figure1Svg(const std::vector<ScalarCellResult>& results) {
       }
       p.series.push_back(std::move(series));
     }
+    p.series.push_back(ZeroLine(p.series));
     fig.line_panels.push_back(std::move(p));
   }
   return fig;
@@ -89,26 +102,25 @@ namespace {
 // Two panels (mean and SD of |a_hat - a|) for one sweep, one series per key.
 void SweepPanels(const std::vector<ScalarCellResult>& rows, bool key_is_m,
                  const std::string& name, Figure* fig) {
-  std::map<int, Series> mean, sd;
+  std::map<int, plot::Series> mean, sd;
   for (const ScalarCellResult& r : rows) {
     const int key = key_is_m ? r.m : r.n_trials;
     for (auto* target : {&mean, &sd}) {
-      Series& s = (*target)[key];
+      plot::Series& s = (*target)[key];
       s.label = (key_is_m ? "m = " : "n_T = ") + std::to_string(key);
       s.x.push_back(r.a);
     }
     mean[key].y.push_back(r.mean_abs_error);
     sd[key].y.push_back(r.sd_abs_error);
   }
-  LinePanel pm, ps;
+  plot::Chart pm, ps;
   pm.title = name + ": mean |a_hat - a|";
   ps.title = name + ": SD of |a_hat - a|";
-  for (LinePanel* p : {&pm, &ps}) {
+  for (plot::Chart* p : {&pm, &ps}) {
     p->x_label = "a";
-    p->y_min = 0.0;
     // CR(1) at a = 0 reaches |error| ~ 10 (eq. 18 divides by a); clip so the
     // plateau in m and the gain in n_T stay visible. The CSV has all values.
-    p->y_max = 0.25;
+    p->y_range = plot::AxisRange{0.0, 0.25};
   }
   pm.y_label = "mean |error|";
   ps.y_label = "SD |error|";
@@ -155,7 +167,7 @@ Figure DipSvg(const std::string& title, const DipGridConfig& config,
   fig.columns = 2;
   fig.panel_height = 240;
   auto panel = [&](const std::string& name, double DipCellResult::*field) {
-    HeatmapPanel h;
+    plot::Heatmap h;
     h.title = name;
     h.row_axis_label = "sigma_e";
     h.col_axis_label = "sigma_v";

@@ -7,9 +7,11 @@
 
 #include "bench/reproduction/csv_table.h"
 #include "bench/reproduction/experiments.h"
-#include "bench/reproduction/svg_plot.h"
+#include "core/plot/figure.h"
 
 namespace balance::reproduction {
+
+using plot::Figure;
 
 CsvTable Figure1Csv(const std::vector<ScalarCellResult>& results);
 Figure Figure1Svg(const std::vector<ScalarCellResult>& results);

@@ -13,7 +13,7 @@
 #include "bench/reproduction/experiments.h"
 #include "bench/reproduction/figures.h"
 #include "bench/reproduction/report.h"
-#include "bench/reproduction/svg_plot.h"
+#include "core/plot/figure.h"
 
 namespace br = balance::reproduction;
 
@@ -87,7 +87,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 void Write(const std::string& dir, const std::string& name, const br::CsvTable& csv,
            const br::Figure& svg) {
   br::WriteTextFile(dir + "/" + name + ".csv", csv.ToString());
-  br::WriteTextFile(dir + "/" + name + ".svg", br::RenderSvg(svg));
+  br::WriteTextFile(dir + "/" + name + ".svg", balance::plot::RenderFigure(svg));
   std::cout << "wrote " << dir << "/" << name << ".csv and .svg\n";
 }
 

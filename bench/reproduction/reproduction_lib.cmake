@@ -5,12 +5,11 @@ if(TARGET bid_reproduction)
 endif()
 set(_bid_repro_dir ${PROJECT_SOURCE_DIR}/bench/reproduction)
 
-# File output only (no numerics): CSV tables and SVG figures.
+# File output only (no numerics): CSV tables; the SVG figures come from bid_plot.
 add_library(bid_reproduction_io STATIC
   ${_bid_repro_dir}/csv_table.cc
-  ${_bid_repro_dir}/svg_plot.cc
 )
-target_link_libraries(bid_reproduction_io PUBLIC bid_common)
+target_link_libraries(bid_reproduction_io PUBLIC bid_common bid_plot)
 
 # Experiment definitions of Lee, Zhang & Hogan 2021 on top of the cores.
 add_library(bid_reproduction STATIC

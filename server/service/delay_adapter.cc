@@ -2,12 +2,11 @@
 // (eq. 6-7), D-subdivision boundary, node-spiral separation line, fastest
 // decay point (p*, d*, gamma*), closest point (p^, d^) in the dimensionless
 // plane, worst-case gamma_1 under +-r gain errors (eq. 8), gamma_1 grid and
-// an SVG chart. Normalize checks proto shapes, limits, enum values and
+// an SVG chart (core/plot). Normalize checks proto shapes, limits, enum values and
 // fills defaults; the plant (a > 0, tau > 0, a tau^2 < 2), gains and
 // sensitivity fraction are the core's checks, mapped by DelayArguments().
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "balance/v1/delay.pb.h"
 #include "server/service/method.h"
@@ -22,6 +21,7 @@
 #include "core/delay/sensitivity.h"
 #include "core/delay/separation_line.h"
 #include "core/delay/stability_boundary.h"
+#include "core/plot/stability_chart.h"
 
 namespace balance::server {
 
@@ -190,62 +190,46 @@ ArgumentMap DelayArguments() {
 
 std::string RenderStabilityChartSvg(const AnalyzeDelayStabilityRequest& request,
                                     const AnalyzeDelayStabilityResponse& r) {
-  // Bounding box of everything drawn.
-  double pmin = 1e300, pmax = -1e300, dmin = 1e300, dmax = -1e300;
-  auto extend = [&](double p, double d) {
-    if (!std::isfinite(p) || !std::isfinite(d)) return;
-    pmin = std::min(pmin, p); pmax = std::max(pmax, p);
-    dmin = std::min(dmin, d); dmax = std::max(dmax, d);
+  const auto curve = [](const balance::v1::Polyline& line) {
+    return plot::GainCurve{{line.x().begin(), line.x().end()}, {line.y().begin(), line.y().end()}};
   };
-  for (const auto& line : r.stability_boundary())
-    for (int i = 0; i < line.x_size(); ++i) extend(line.x(i), line.y(i));
-  if (request.has_measured()) extend(request.measured().p_per_s2(), request.measured().d_per_s());
-  if (!(pmin < pmax && dmin < dmax)) { pmin = 0; pmax = 1; dmin = 0; dmax = 1; }
-  const double padp = 0.05 * (pmax - pmin), padd = 0.05 * (dmax - dmin);
-  pmin -= padp; pmax += padp; dmin -= padd; dmax += padd;
-  const double W = 640, H = 480, M = 50;
-  auto X = [&](double p) { return M + (p - pmin) / (pmax - pmin) * (W - 2 * M); };
-  auto Y = [&](double d) { return H - M - (d - dmin) / (dmax - dmin) * (H - 2 * M); };
-  std::string svg;
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-                "viewBox=\"0 0 %.0f %.0f\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                W, H, W, H);
-  svg += buf;
-  auto polyline = [&](const balance::v1::Polyline& l, const char* color, double width) {
-    if (l.x_size() < 2) return;
-    svg += "<polyline fill=\"none\" stroke=\"";
-    svg += color;
-    std::snprintf(buf, sizeof buf, "\" stroke-width=\"%.1f\" points=\"", width);
-    svg += buf;
-    for (int i = 0; i < l.x_size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%.2f,%.2f ", X(l.x(i)), Y(l.y(i)));
-      svg += buf;
+  const auto point = [](const balance::v1::GainPoint& g) { return plot::GainPoint{g.p_per_s2(), g.d_per_s()}; };
+  plot::StabilityChartData chart;
+  chart.a_per_s2 = request.a_per_s2();
+  chart.tau_s = request.tau_s();
+  if (r.stability_boundary_size() == 2) {
+    chart.static_segment = curve(r.stability_boundary(0));
+    chart.hopf_curve = curve(r.stability_boundary(1));
+  }
+  chart.separation_lower = curve(r.separation_lower());
+  chart.separation_upper = curve(r.separation_upper());
+  if (request.has_grid() && r.gamma1_grid().rows() > 0) {
+    const auto& g = request.grid();
+    const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(g.p_count(), g.p_min_per_s2(), g.p_max_per_s2());
+    const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(g.d_count(), g.d_min_per_s(), g.d_max_per_s());
+    // gamma1_grid rows are d values, columns p values: the chart's layout.
+    chart.gamma1 = plot::Gamma1Grid{{p.data(), p.data() + p.size()},
+                                    {d.data(), d.data() + d.size()},
+                                    {r.gamma1_grid().data().begin(), r.gamma1_grid().data().end()}};
+    // Contours at gamma*/3 and 2 gamma*/3, as in Fig. 3 of Zelei et al. 2021.
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> gamma1(
+        r.gamma1_grid().data().data(), d.size(), p.size());
+    for (double f : {1.0 / 3.0, 2.0 / 3.0}) {
+      plot::Gamma1Contour contour{f * r.fastest().gamma_per_s(), {}};
+      for (const dl::Polyline& line : dl::ExtractContourLines(p, d, gamma1, contour.level)) {
+        plot::GainCurve c;
+        for (const dl::ChartPoint& q : line) c.p.push_back(q.p), c.d.push_back(q.d);
+        contour.lines.push_back(c);
+      }
+      chart.contours.push_back(contour);
     }
-    svg += "\"/>\n";
-  };
-  for (const auto& line : r.stability_boundary()) polyline(line, "#1f4e9c", 2.0);
-  polyline(r.separation_lower(), "black", 1.5);
-  polyline(r.separation_upper(), "#2e9c3a", 1.5);
-  auto dot = [&](double p, double d, const char* color, const char* label) {
-    std::snprintf(buf, sizeof buf,
-                  "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"4\" fill=\"%s\"/><text x=\"%.2f\" "
-                  "y=\"%.2f\" font-size=\"12\" font-family=\"sans-serif\">%s</text>\n",
-                  X(p), Y(d), color, X(p) + 6, Y(d) - 6, label);
-    svg += buf;
-  };
-  if (r.has_fastest()) dot(r.fastest().point().p_per_s2(), r.fastest().point().d_per_s(), "red", "(p*, d*)");
-  if (r.has_closest()) dot(r.closest().point().p_per_s2(), r.closest().point().d_per_s(), "orange", "(p^, d^)");
-  if (request.has_measured()) dot(request.measured().p_per_s2(), request.measured().d_per_s(), "gray", "measured");
-  std::snprintf(buf, sizeof buf,
-                "<text x=\"%.0f\" y=\"%.0f\" font-size=\"13\" font-family=\"sans-serif\">p [1/s^2]  "
-                "(%.3g .. %.3g)</text>\n<text x=\"8\" y=\"20\" font-size=\"13\" "
-                "font-family=\"sans-serif\">d [1/s] (%.3g .. %.3g); a = %.4g 1/s^2, tau = %.4g s</text>\n",
-                W / 2 - 60, H - 15, pmin, pmax, dmin, dmax, request.a_per_s2(), request.tau_s());
-  svg += buf;
-  svg += "</svg>\n";
-  return svg;
+  }
+  if (r.has_fastest()) chart.fastest = point(r.fastest().point());
+  if (r.has_closest()) chart.closest = point(r.closest().point());
+  if (request.has_measured()) chart.measured = point(request.measured());
+  for (const auto& pt : request.points()) chart.points.push_back(point(pt));
+  chart.points_legend = "requested points (numbered in order)";
+  return plot::RenderStabilityChart(chart);
 }
 
 MethodSpec AnalyzeDelayStabilityMethod() {

@@ -7,8 +7,10 @@
 
 namespace balance::server {
 
-/// A small SVG stability chart: boundary (blue), separation line lower
-/// (black) / upper (green), (p*, d*), (p^, d^) and the measured point.
+/// The stability chart of core/plot (Zelei et al. 2021, Fig. 3 style): the
+/// stable region and its boundary, the separation line's branches, gamma_1
+/// shading when a grid was requested, (p*, d*), (p^, d^), the measured point
+/// and the request's points numbered in order.
 std::string RenderStabilityChartSvg(
     const balance::v1::AnalyzeDelayStabilityRequest& request,
     const balance::v1::AnalyzeDelayStabilityResponse& response);

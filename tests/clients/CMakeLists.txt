@@ -31,11 +31,7 @@ if(TARGET balance-id-server)
   endforeach()
 endif()
 
-# The report's SVG chart helper, and assess / imu / report end to end.
-bid_add_gtest(clients_report_unit_test
-  SOURCES svg_chart_test.cc
-  LIBS bid_clients
-  LABELS clients)
+# assess / imu / report end to end (the charts: tests/plot).
 if(TARGET balance-id-server)
   foreach(suite assess report)
     bid_add_gtest(clients_${suite}_test

@@ -1,5 +1,8 @@
 // Every method over both transports (gRPC and REST JSON give the same
 // response), with a numeric check of each against an independent value.
+#include <array>
+#include <regex>
+
 #include <Eigen/Dense>
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -124,6 +127,32 @@ TEST_F(MethodsE2e, PendulumSimulationAndControllerGain) {
   EXPECT_LT(err, 0.35);
 }
 
+// The AnalyzeDelayStability chart: tick labels on both axes with the gains'
+// units, shading exactly when a grid was requested, and one label box per
+// mark ((p*, d*), (p^, d^), the measured point, the one requested point),
+// no two of which overlap.
+void ExpectChartReadsLikeAFigure(const std::string& svg, bool shaded) {
+  EXPECT_NE(svg.find("class=\"x-tick\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"y-tick\""), std::string::npos);
+  EXPECT_NE(svg.find("(1/s\u00b2)"), std::string::npos);
+  EXPECT_EQ(svg.find("class=\"shading\"") != std::string::npos, shaded);
+  const std::regex box("class=\"label-box\" x=\"([0-9.-]+)\" y=\"([0-9.-]+)\" width=\"([0-9.]+)\" height=\"([0-9.]+)\"");
+  std::vector<std::array<double, 4>> boxes;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), box); it != std::sregex_iterator(); ++it) {
+    boxes.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4])});
+  }
+  ASSERT_EQ(boxes.size(), 4u);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      const auto &a = boxes[i], &b = boxes[j];
+      // 0.1 px: coordinates are printed with one decimal.
+      const bool overlap = a[0] + 0.1 < b[0] + b[2] && b[0] + 0.1 < a[0] + a[2] && a[1] + 0.1 < b[1] + b[3] &&
+                           b[1] + 0.1 < a[1] + a[3];
+      EXPECT_FALSE(overlap) << i << " vs " << j;
+    }
+  }
+}
+
 TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
   balance::v1::AnalyzeDelayStabilityRequest r;
   r.set_a_per_s2(0.7);
@@ -149,6 +178,16 @@ TEST_F(MethodsE2e, DelayStabilityMatchesPublishedRootAndClosedForm) {
   EXPECT_EQ(out.stability_boundary_size(), 2);
   EXPECT_GT(out.separation_lower().x_size(), 2);
   EXPECT_EQ(out.svg().rfind("<svg", 0), 0u);
+  ExpectChartReadsLikeAFigure(out.svg(), false);
+  // With a grid: gamma_1 shading and its colour bar (core/plot draws it).
+  r.mutable_grid()->set_p_min_per_s2(0);
+  r.mutable_grid()->set_p_max_per_s2(16);
+  r.mutable_grid()->set_p_count(40);
+  r.mutable_grid()->set_d_min_per_s(0);
+  r.mutable_grid()->set_d_max_per_s(9);
+  r.mutable_grid()->set_d_count(30);
+  const auto shaded = Both(&Stub::AnalyzeDelayStability, "/v1:analyzeDelayStability", r);
+  ExpectChartReadsLikeAFigure(shaded.svg(), true);
 
   // Validation: a tau^2 >= 2 cannot be stabilized.
   balance::v1::AnalyzeDelayStabilityRequest bad;
