@@ -1,5 +1,6 @@
 # balance-id: one command-line client for every method (clients/cli), over
-# gRPC stubs from bid_proto or REST via cpp-httplib; of core/ only bid_imu (the local `imu` preview).
+# gRPC stubs from bid_proto or REST via cpp-httplib; of core/ only bid_imu (the local `imu` preview)
+# and bid_plot (the report's SVG figures).
 # Library bid_clients holds everything but main(), for the tests and benches.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -26,11 +27,12 @@ add_library(bid_clients STATIC
   transport/rest_client.cc
   transport/retrying_client.cc
   requests/identify_request.cc
+  requests/push_request.cc
   report/assess_request.cc
   report/assess_table.cc
   report/imu_preview.cc
   report/html_report.cc
-  report/svg_chart.cc
+  report/push_analysis.cc
   cohort/journal.cc
   cohort/manifest.cc
   cohort/progress.cc
@@ -49,3 +51,5 @@ add_executable(balance-id cli/main.cc)
 target_link_libraries(balance-id PRIVATE bid_clients)
 # `balance-id imu` previews the IMU ingest locally: the one core/ dependency.
 target_link_libraries(bid_clients PUBLIC bid_imu)
+# The report's figures: the one SVG writer (pure text, no I/O).
+target_link_libraries(bid_clients PUBLIC bid_plot)

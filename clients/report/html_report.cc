@@ -5,13 +5,13 @@
 #include <vector>
 
 #include "clients/report/assess_table.h"
-#include "clients/report/svg_chart.h"
+#include "core/plot/chart.h"
 
 namespace balance::clients {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-using svg::Escape;
+using plot::Escape;
 
 struct Trace {
   std::vector<double> t, ap, ml;
@@ -165,7 +165,7 @@ std::string ChartsSection(const v1::AssessBalanceResponse& r) {
   }
   for (int k = 0; k < trials; ++k) {
     const Trace& tr = all[k];
-    svg::Chart traces;
+    plot::Chart traces;
     traces.title = "Trial " + std::to_string(k + 1) + ": " + quantity + " against time";
     traces.x_label = "time (s)";
     traces.y_label = quantity + " (" + unit + ")";
@@ -174,9 +174,9 @@ std::string ChartsSection(const v1::AssessBalanceResponse& r) {
     traces.y_cover = cover;
     traces.series.push_back({has_ml ? "anterior-posterior (AP)" : "q1 (ankle)", tr.t, tr.ap});
     traces.series.push_back({has_ml ? "medio-lateral (ML)" : "q2 (hip)", tr.t, tr.ml});
-    h += "<div class=\"fig\">" + svg::RenderChart(traces);
+    h += "<div class=\"fig\">" + plot::RenderChart(traces);
     if (has_ml) {
-      svg::Chart stabilogram;
+      plot::Chart stabilogram;
       stabilogram.title = "Stabilogram";
       stabilogram.x_label = "ML (" + unit + ")";
       stabilogram.y_label = "AP (" + unit + ")";
@@ -186,7 +186,7 @@ std::string ChartsSection(const v1::AssessBalanceResponse& r) {
       stabilogram.x_cover = cover;
       stabilogram.y_cover = cover;
       stabilogram.series.push_back({"trial " + std::to_string(k + 1), tr.ml, tr.ap});
-      h += svg::RenderChart(stabilogram);
+      h += plot::RenderChart(stabilogram);
     }
     h += "</div>\n";
   }
@@ -203,7 +203,7 @@ std::string WarningsSection(const v1::AssessBalanceResponse& r) {
 
 }  // namespace
 
-std::string RenderHtmlReport(const v1::AssessBalanceResponse& r, const ReportInfo& info) {
+std::string RenderHtmlReport(const v1::AssessBalanceResponse& r, const ReportInfo& info, const PushAnalysis* push) {
   std::string h =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Balance assessment: " +
       Escape(info.subject) +
@@ -222,7 +222,9 @@ std::string RenderHtmlReport(const v1::AssessBalanceResponse& r, const ReportInf
   if (!info.source.empty()) h += ". Recording: " + Escape(info.source);
   h += ". Server " + Escape(r.metadata().server_version()) + ", algorithms " +
        Escape(r.metadata().algorithm_version()) + ".</p>\n";
-  h += ChartsSection(r) + MeasuresTable(r) + IdentificationSection(r) + CalibrationSection(r) + WarningsSection(r);
+  h += ChartsSection(r) + MeasuresTable(r) + IdentificationSection(r) + CalibrationSection(r);
+  if (push != nullptr) h += RenderPushSection(*push);
+  h += WarningsSection(r);
   h += "</body>\n</html>\n";
   return h;
 }
