@@ -60,6 +60,33 @@ std::string G4(double v) {
   return buf;
 }
 
+// Non-white pixels of a headless-Chromium screenshot of `url` and their
+// bounding box (tests/clients/png_ink.py); total 0 when a step failed.
+struct Ink {
+  long dark = 0, total = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  std::string text;  ///< the script's output or the failure
+};
+
+Ink ScreenshotInk(const std::string& chromium, const std::string& profile, const std::string& url,
+                  const std::string& png, int width, int height, const std::string& dir) {
+  Ink ink;
+  const RunResult shot = RunToEnd({chromium, "--headless", "--no-sandbox", "--disable-gpu", profile,
+                                   "--screenshot=" + png,
+                                   "--window-size=" + std::to_string(width) + "," + std::to_string(height), url},
+                                  dir);
+  const std::string python = FindProgram({"python3"});
+  if (shot.code != 0 || python.empty()) {
+    ink.text = "screenshot failed or no python3: " + shot.err;
+    return ink;
+  }
+  const RunResult out = RunToEnd({python, kPngInk, png}, dir);
+  ink.text = out.code == 0 ? out.out : out.err;
+  if (out.code != 0) return ink;
+  std::istringstream in(out.out);
+  in >> ink.dark >> ink.total >> ink.x0 >> ink.y0 >> ink.x1 >> ink.y1;
+  return ink;
+}
+
 void ExpectSelfContained(const std::string& html) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find(" src="), std::string::npos);
@@ -109,22 +136,12 @@ TEST(ReportTest, BdsReportRendersOfflineWithTheNumbers) {
   if (chromium.empty()) GTEST_SKIP() << "chromium not installed: rendering not checked";
   const std::string url = "file://" + work.Path("report.html");
   const std::string profile = "--user-data-dir=" + work.Path("profile");
-  const RunResult shot = RunToEnd({chromium, "--headless", "--no-sandbox", "--disable-gpu", profile,
-                                   "--screenshot=" + work.Path("report.png"), "--window-size=1200,1600", url},
-                                  work.Path(""));
-  ASSERT_EQ(shot.code, 0) << shot.err;
-  const std::string python = FindProgram({"python3"});
-  ASSERT_FALSE(python.empty());
-  const RunResult ink = RunToEnd({python, kPngInk, work.Path("report.png")}, work.Path(""));
-  ASSERT_EQ(ink.code, 0) << ink.err;
-  std::istringstream in(ink.out);
-  long dark = 0, total = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  in >> dark >> total >> x0 >> y0 >> x1 >> y1;
-  ASSERT_EQ(total, 1200L * 1600L);
+  const Ink ink = ScreenshotInk(chromium, profile, url, work.Path("report.png"), 1200, 1600, work.Path(""));
+  ASSERT_EQ(ink.total, 1200L * 1600L) << ink.text;
   // Text, axes and six traces ink well over 1 % of the page; a blank or
   // unstyled error page inks far less, and the ink spans most of the width.
-  EXPECT_GT(dark, total / 100) << ink.out;
-  EXPECT_GT(x1 - x0, 600) << ink.out;
+  EXPECT_GT(ink.dark, ink.total / 100) << ink.text;
+  EXPECT_GT(ink.x1 - ink.x0, 600) << ink.text;
 
   for (const std::string& page : {url, "file://" + work.Path("offline.html")}) {
     const RunResult dom = RunToEnd({chromium, "--headless", "--no-sandbox", "--disable-gpu", profile, "--dump-dom", page},
@@ -286,19 +303,10 @@ TEST(ReportTest, PushTrialsAddTheDelayedPdChartWithTheFits) {
   EXPECT_GT(d_hat, 0);
 
   // The page renders: the stability chart at the bottom inks the screenshot.
-  const RunResult shot = RunToEnd({chromium, "--headless", "--no-sandbox", "--disable-gpu", profile,
-                                   "--screenshot=" + work.Path("push.png"), "--window-size=1100,2600", url},
-                                  work.Path(""));
-  ASSERT_EQ(shot.code, 0) << shot.err;
-  const std::string python = FindProgram({"python3"});
-  ASSERT_FALSE(python.empty());
-  const RunResult ink = RunToEnd({python, kPngInk, work.Path("push.png")}, work.Path(""));
-  ASSERT_EQ(ink.code, 0) << ink.err;
-  std::istringstream in(ink.out);
-  long dark = 0, total = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  in >> dark >> total >> x0 >> y0 >> x1 >> y1;
-  EXPECT_GT(dark, total / 100) << ink.out;
-  EXPECT_GT(y1 - y0, 1500) << ink.out;
+  const Ink ink = ScreenshotInk(chromium, profile, url, work.Path("push.png"), 1100, 2600, work.Path(""));
+  ASSERT_EQ(ink.total, 1100L * 2600L) << ink.text;
+  EXPECT_GT(ink.dark, ink.total / 100) << ink.text;
+  EXPECT_GT(ink.y1 - ink.y0, 1500) << ink.text;
 }
 
 }  // namespace
