@@ -1,41 +1,83 @@
-# Example deployment: two server replicas sharing one SQLite cache volume
-# (WAL mode + busy timeout make that safe), bearer auth from a secret.
+# Three balance-id-server replicas behind nginx (REST over HTTP/1.1, gRPC
+# over HTTP/2), one shared cache volume, bearer auth from a secret.
 #
-#   echo "$(openssl rand -hex 32)" > docker/token.txt
-#   docker compose -f docker/compose.yaml up --build
+#   openssl rand -hex 32 > docker/token.txt
+#   podman-compose -f docker/compose.yaml up -d     (or: docker compose ... up -d)
+#   scripts/grpcurl-smoke.sh 127.0.0.1:50051        (BALANCE_ID_TOKEN_FILE=docker/token.txt)
 #
-# Replica 1: REST localhost:8080, gRPC localhost:50051; replica 2: 8081/50052.
-# Put a load balancer in front for a single address.
+# Only the balancer is published: REST 127.0.0.1:8080, gRPC 127.0.0.1:50051.
+# The balancer's configuration is docker/nginx/balance-id-lb.conf.in, the
+# same file the CI multi-replica test runs nginx with (tests/deploy/).
+#
+# Cache: the replicas share one named volume, hence one SQLite file. They
+# run on one host and one local filesystem, where SQLite's WAL mode and busy
+# timeout make concurrent writers safe, and a call retried on another
+# replica (after a replica dies) finds the result the first one stored.
+# The cache is only a cache: deleting the volume costs recomputation.
+x-server: &server
+  image: localhost/balance-id:latest
+  command:
+    - --rest-addr=0.0.0.0:8080
+    - --grpc-addr=0.0.0.0:50051
+    - --cache=/var/lib/balance-id/balance-id.sqlite
+    - --cache-max-mb=512
+    - --token-file=/run/secrets/balance_id_token
+    - --grace-seconds=20
+    - --max-concurrent=2
+  volumes:
+    - cache:/var/lib/balance-id
+  secrets:
+    - balance_id_token
+  read_only: true          # only the cache volume is writable
+  cap_drop: [ALL]
+  security_opt: ["no-new-privileges:true"]
+  stop_grace_period: 30s   # longer than --grace-seconds
+  restart: unless-stopped
+  healthcheck:
+    test: ["CMD", "/bin/bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/8080 && printf 'GET /readyz HTTP/1.0\\r\\n\\r\\n' >&3 && head -n1 <&3 | grep -q ' 200 '"]
+    interval: 10s
+    timeout: 3s
+    retries: 3
+    start_period: 10s
+  deploy:
+    resources:
+      limits: {cpus: "2", memory: 1536M}
+      reservations: {cpus: "0.5", memory: 256M}
+
 services:
-  balance-id-1: &server
+  balance-id-1:
+    <<: *server
     build:
       context: ..
       dockerfile: docker/Dockerfile
-    image: balance-id:latest
-    command:
-      - --rest-addr=0.0.0.0:8080
-      - --grpc-addr=0.0.0.0:50051
-      - --cache=/var/lib/balance-id/balance-id.sqlite
-      - --cache-max-mb=512
-      - --token-file=/run/secrets/balance_id_token
-      - --grace-seconds=20
+  balance-id-2:
+    <<: *server
+  balance-id-3:
+    <<: *server
+  lb:
+    image: localhost/balance-id-lb:latest
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+      target: lb
+    command: ["balance-id-1:8080:50051", "balance-id-2:8080:50051", "balance-id-3:8080:50051"]
+    depends_on: [balance-id-1, balance-id-2, balance-id-3]
     ports:
       - "127.0.0.1:8080:8080"
       - "127.0.0.1:50051:50051"
-    volumes:
-      - cache:/var/lib/balance-id
-    secrets:
-      - balance_id_token
-    read_only: true          # only the cache volume is writable
+    read_only: true
+    tmpfs: [/tmp]
     cap_drop: [ALL]
     security_opt: ["no-new-privileges:true"]
-    stop_grace_period: 30s   # longer than --grace-seconds
     restart: unless-stopped
-  balance-id-2:
-    <<: *server
-    ports:
-      - "127.0.0.1:8081:8080"
-      - "127.0.0.1:50052:50051"
+    healthcheck:
+      test: ["CMD", "/bin/bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/8080 && printf 'GET /lb-healthz HTTP/1.0\\r\\n\\r\\n' >&3 && head -n1 <&3 | grep -q ' 200 '"]
+      interval: 10s
+      timeout: 3s
+      retries: 3
+    deploy:
+      resources:
+        limits: {cpus: "1", memory: 256M}
 
 volumes:
   cache: {}
