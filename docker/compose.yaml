@@ -5,7 +5,8 @@
 #   podman-compose -f docker/compose.yaml up -d     (or: docker compose ... up -d)
 #   scripts/grpcurl-smoke.sh 127.0.0.1:50051        (BALANCE_ID_TOKEN_FILE=docker/token.txt)
 #
-# Only the balancer is published: REST 127.0.0.1:8080, gRPC 127.0.0.1:50051.
+# Only the balancer is published: REST 127.0.0.1:8080, gRPC 127.0.0.1:50051
+# (LB_REST_PORT, LB_GRPC_PORT choose other host ports).
 # The balancer's configuration is docker/nginx/balance-id-lb.conf.in, the
 # same file the CI multi-replica test runs nginx with (tests/deploy/).
 #
@@ -63,8 +64,8 @@ services:
     command: ["balance-id-1:8080:50051", "balance-id-2:8080:50051", "balance-id-3:8080:50051"]
     depends_on: [balance-id-1, balance-id-2, balance-id-3]
     ports:
-      - "127.0.0.1:8080:8080"
-      - "127.0.0.1:50051:50051"
+      - "127.0.0.1:${LB_REST_PORT:-8080}:8080"
+      - "127.0.0.1:${LB_GRPC_PORT:-50051}:50051"
     read_only: true
     tmpfs: [/tmp]
     cap_drop: [ALL]

@@ -67,7 +67,7 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->group(group);
   app.add_option("--retries", global.connection.retries,
-                 "retries on UNAVAILABLE / HTTP 503 / no connection (back-off 0.25 s doubling)")
+                 "retries on UNAVAILABLE / HTTP 502-504 / no connection (back-off 0.25 s doubling)")
       ->check(CLI::Range(0, 20))
       ->capture_default_str()
       ->group(group);

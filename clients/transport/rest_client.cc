@@ -106,10 +106,13 @@ class RestBalanceClient final : public BalanceClient {
         }
       }
     } else {
-      status.code = result->status == 503 ? "UNAVAILABLE" : "UNKNOWN";
+      status.code = "UNKNOWN";
       status.message = "HTTP " + std::to_string(result->status);
     }
-    if (result->status == 503) status.code = "UNAVAILABLE";
+    // 503 from the server, 502/504 from a proxy or load balancer whose
+    // upstream died or timed out: UNAVAILABLE (so retried), as in gRPC's
+    // HTTP-to-status mapping (grpc/doc/http-grpc-status-mapping.md).
+    if (result->status == 502 || result->status == 503 || result->status == 504) status.code = "UNAVAILABLE";
     return status;
   }
 

@@ -42,28 +42,8 @@ fail() {
 }
 start_time=$(date +%s)
 
-# Subjects: 3 trials x 2000 samples of a two-channel AR(1) system (BDS text
-# layout, 100 Hz), a different noise stream per subject.
-mkdir -p "$work/data"
-echo "pseudonym,trials" > "$work/data/manifest.csv"
-awk -v n="$subjects" -v dir="$work/data" 'BEGIN {
-  seed = 4242;
-  for (s = 1; s <= n; s++) {
-    list = "";
-    for (k = 1; k <= 3; k++) {
-      f = sprintf("s%03d-t%d.txt", s, k); list = list (k > 1 ? ";" : "") f;
-      print "Time[s]\tx[cm]\ty[cm]" > (dir "/" f); x = 0; y = 0;
-      for (t = 1; t <= 2000; t++) {
-        seed = (seed * 1103515245 + 12345) % 2147483648; u = seed / 2147483648 - 0.5;
-        seed = (seed * 1103515245 + 12345) % 2147483648; v = seed / 2147483648 - 0.5;
-        x = 0.9 * x + u; y = 0.5 * y + 0.2 * x + v;
-        printf "%.2f\t%.6f\t%.6f\n", t * 0.01, x, y > (dir "/" f);
-      }
-      close(dir "/" f);
-    }
-    printf "subject-%03d,%s\n", s, list >> (dir "/manifest.csv");
-  }
-}'
+# Subjects: 3 trials x 2000 samples of a two-channel AR(1) system.
+bash "$repo/scripts/make-sway-cohort.sh" "$work/data" "$subjects" 3 2000
 
 # start_server NAME CACHE_FILE: sets started_pid, started_grpc, started_rest.
 start_server() {
