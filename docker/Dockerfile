@@ -1,8 +1,6 @@
-# balance-id images (Debian 12, multi-stage): the server + CLI image (the
-# default, last stage `runtime`) and the nginx load balancer (`lb`).
+# balance-id server + CLI image (Debian 12, multi-stage, non-root).
 #
 #   podman build --format docker -f docker/Dockerfile -t balance-id .      (repo root)
-#   podman build --format docker -f docker/Dockerfile --target lb -t balance-id-lb .
 #   podman run --rm -p 127.0.0.1:8080:8080 -p 127.0.0.1:50051:50051 \
 #     -v balance-id-cache:/var/lib/balance-id balance-id
 #
@@ -31,12 +29,15 @@ COPY . .
 # `podman build -v HOST_CACHE:/ccache --build-arg CCACHE_DIR=/ccache` uses a
 # host's cache instead.
 ARG CCACHE_DIR=/root/.ccache
-ENV CCACHE_DIR=${CCACHE_DIR} CCACHE_BASEDIR=/work CCACHE_HASHDIR=false
+# ccache hashes LANG (compiler messages depend on it): C.UTF-8 as on a
+# Debian developer machine.
+ENV CCACHE_DIR=${CCACHE_DIR} CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 \
+    CCACHE_STATSLOG=/tmp/ccache-stats.log LANG=C.UTF-8
 RUN --mount=type=cache,target=/root/.ccache \
     cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DBALANCE_ID_BUILD_TESTS=OFF -DBALANCE_ID_BUILD_BENCH=OFF \
  && cmake --build build -j"$(nproc)" --target balance-id-server balance-id \
- && ccache --show-stats | grep -E 'Hits|Misses' || true
+ && { ccache --show-log-stats | grep -E 'Hits|Misses' || true; }
 RUN mkdir -p /out/bin \
  && strip -o /out/bin/balance-id-server build/server/balance-id-server \
  && strip -o /out/bin/balance-id build/clients/balance-id \
@@ -47,20 +48,6 @@ RUN mkdir -p /out/bin \
         || { echo "no package owns $lib" >&2; exit 1; }; \
     done | cut -d: -f1 | sort -u > /out/runtime-packages.txt \
  && cat /out/runtime-packages.txt
-
-# nginx in front of several replicas; the template is the one the CI
-# multi-replica test renders (docker/nginx/balance-id-lb.conf.in).
-FROM ${RUNTIME_IMAGE} AS lb
-ENV DEBIAN_FRONTEND=noninteractive
-RUN apt-get update \
- && apt-get install -y --no-install-recommends nginx-light \
- && rm -rf /var/lib/apt/lists/*
-COPY docker/nginx/ /etc/balance-id-lb/
-USER www-data
-EXPOSE 8080 50051
-HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
-  CMD ["/bin/bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/8080 && printf 'GET /lb-healthz HTTP/1.0\\r\\n\\r\\n' >&3 && head -n1 <&3 | grep -q ' 200 '"]
-ENTRYPOINT ["/etc/balance-id-lb/run-lb.sh"]
 
 FROM ${RUNTIME_IMAGE} AS runtime
 ENV DEBIAN_FRONTEND=noninteractive

@@ -59,8 +59,7 @@ services:
     image: localhost/balance-id-lb:latest
     build:
       context: ..
-      dockerfile: docker/Dockerfile
-      target: lb
+      dockerfile: docker/nginx/Dockerfile
     command: ["balance-id-1:8080:50051", "balance-id-2:8080:50051", "balance-id-3:8080:50051"]
     depends_on: [balance-id-1, balance-id-2, balance-id-3]
     ports:

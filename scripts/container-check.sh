@@ -3,14 +3,15 @@
 # missing -> image build -> one container, health, gRPC smoke test and one
 # REST call -> podman-compose with 3 replicas behind nginx -> a cohort through
 # the balancer with the image's `balance-id cohort` -> down. Prints a
-# summary (times, image sizes) at the end.
+# summary (times, image sizes) at the end. Then the Kubernetes manifests
+# under `podman kube play` with the smoke test against the pod.
 #
 #   sudo scripts/container-check.sh [SUBJECTS=200]
 # Environment: ENGINE (podman), COMPOSE (podman-compose), SKIP_BUILD=1 (use
 # the existing images), CCACHE_HOST_DIR (a host ccache directory to build
 # with, see docker/Dockerfile), LB_REST_PORT / LB_GRPC_PORT (18080 / 18051).
 set -euo pipefail
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+repo="${REPO:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}"
 subjects="${1:-200}"
 engine="${ENGINE:-podman}"
 compose=(${COMPOSE:-podman-compose} -f "$repo/docker/compose.yaml")
@@ -24,6 +25,7 @@ note() { summary+=("$*"); echo "== $*"; }
 cleanup() {
   "$engine" rm -f "$name" >/dev/null 2>&1 || true
   [ -z "${compose_up:-}" ] || "${compose[@]}" down -v >/dev/null 2>&1 || true
+  [ -z "${kube_up:-}" ] || "$engine" kube down "$work/kube.yaml" >/dev/null 2>&1 || true
   [ -z "${token_created:-}" ] || rm -f "$repo/docker/token.txt"
   rm -rf "$work"
 }
@@ -58,7 +60,7 @@ if [ -z "${SKIP_BUILD:-}" ]; then
   [ "${PIPESTATUS[0]}" -eq 0 ] || { tail -n 30 "$work/build.log"; fail "image build"; }
   note "image build: $(since "$t0") s"
   t0="$(now)"
-  nice -n 10 "$engine" build --format docker -f "$repo/docker/Dockerfile" --target lb -t "$lb_image" "$repo" \
+  nice -n 10 "$engine" build --format docker -f "$repo/docker/nginx/Dockerfile" -t "$lb_image" "$repo" \
     >"$work/build-lb.log" 2>&1 || { tail -n 30 "$work/build-lb.log"; fail "lb image build"; }
   note "lb image build: $(since "$t0") s"
 fi
@@ -118,6 +120,26 @@ done
 note "ScoreCohort streams per replica (access log):$per_replica"
 "${compose[@]}" down -v >"$work/down.log" 2>&1; compose_up=""
 note "podman-compose down: done"
+
+# 6. The Kubernetes manifests under podman kube play (ConfigMap, Secret and
+#    Deployment; podman has no Services, HPA or PDB), smoke test on the pod.
+kube="$work/kube.yaml"
+for f in configmap secret deployment; do cat "$repo/docker/k8s/$f.yaml"; echo "---"; done > "$kube"
+t0="$(now)"
+"$engine" kube play --replace "$kube" >"$work/kube.log" 2>&1 || { cat "$work/kube.log"; fail "podman kube play"; }
+kube_up=1
+pod="$("$engine" pod ps --format '{{.Name}}' | grep -m1 '^balance-id-pod')" || fail "kube play: no balance-id pod"
+container="$("$engine" ps --filter "pod=$pod" --format '{{.Names}}' | grep -m1 balance-id-server)" || fail "kube play: no server container"
+pod_ip="$("$engine" inspect "$container" --format '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}')"
+[ -n "$pod_ip" ] || pod_ip="$("$engine" pod inspect "$pod" --format '{{.InfraContainerID}}' | xargs "$engine" inspect --format '{{.NetworkSettings.IPAddress}}')"
+for _ in $(seq 1 60); do curl -fsS "http://$pod_ip:8080/readyz" >/dev/null 2>&1 && break; sleep 1; done
+curl -fsS "http://$pod_ip:8080/readyz" >/dev/null || { "$engine" logs "$container" | tail >&2; fail "pod $pod_ip not ready"; }
+note "podman kube play: pod $pod ($("$engine" pod ps --format '{{.Name}}' | grep -c '^balance-id-pod') pod(s)) ready at $pod_ip after $(since "$t0") s; user $("$engine" exec "$container" id -u)"
+sed -n 's/^ *token: *"\(.*\)"/\1/p' "$repo/docker/k8s/secret.yaml" > "$work/kube-token"
+BALANCE_ID_TOKEN_FILE="$work/kube-token" BALANCE_ID_FORCE_PY=1 bash "$repo/scripts/grpcurl-smoke.sh" "$pod_ip:50051" | tail -n 1
+note "grpcurl-smoke.sh against the pod (token from the Secret): passed"
+"$engine" kube down "$kube" >/dev/null 2>&1; kube_up=""
+note "podman kube down: done"
 
 echo
 echo "container-check summary ($(date -u '+%Y-%m-%d %H:%M UTC'), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) CPUs)"
