@@ -121,23 +121,36 @@ note "ScoreCohort streams per replica (access log):$per_replica"
 "${compose[@]}" down -v >"$work/down.log" 2>&1; compose_up=""
 note "podman-compose down: done"
 
-# 6. The Kubernetes manifests under podman kube play (ConfigMap, Secret and
-#    Deployment; podman has no Services, HPA or PDB), smoke test on the pod.
+# 6. The Kubernetes manifests under podman kube play: the ConfigMap and the
+#    Deployment as written, with two changes podman 4.3 needs: the Secret
+#    volume becomes a host directory holding the same key (kube play
+#    crashes on secret volumes: nil pointer in VolumeFromSecret), and the
+#    containerPorts go (kube play publishes them on the host, so three pods
+#    collide on 8080); each pod is reached on its own IP instead. Podman has
+#    no Services, HPA or PDB.
 kube="$work/kube.yaml"
-for f in configmap secret deployment; do cat "$repo/docker/k8s/$f.yaml"; echo "---"; done > "$kube"
+mkdir -p "$work/kube-secret"
+sed -n 's/^ *token: *"\(.*\)"/\1/p' "$repo/docker/k8s/secret.yaml" > "$work/kube-secret/token"
+chmod -R a+rX "$work/kube-secret"
+{ cat "$repo/docker/k8s/configmap.yaml"; echo "---"; cat "$repo/docker/k8s/deployment.yaml"; } \
+  | sed -e "s|secret: {secretName: balance-id-token.*}|hostPath: {path: $work/kube-secret, type: Directory}|" \
+        -e '/^ *ports:$/d' -e '/containerPort:/d' > "$kube"
 t0="$(now)"
 "$engine" kube play --replace "$kube" >"$work/kube.log" 2>&1 || { cat "$work/kube.log"; fail "podman kube play"; }
 kube_up=1
-pod="$("$engine" pod ps --format '{{.Name}}' | grep -m1 '^balance-id-pod')" || fail "kube play: no balance-id pod"
-container="$("$engine" ps --filter "pod=$pod" --format '{{.Names}}' | grep -m1 balance-id-server)" || fail "kube play: no server container"
-pod_ip="$("$engine" inspect "$container" --format '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}')"
-[ -n "$pod_ip" ] || pod_ip="$("$engine" pod inspect "$pod" --format '{{.InfraContainerID}}' | xargs "$engine" inspect --format '{{.NetworkSettings.IPAddress}}')"
-for _ in $(seq 1 60); do curl -fsS "http://$pod_ip:8080/readyz" >/dev/null 2>&1 && break; sleep 1; done
-curl -fsS "http://$pod_ip:8080/readyz" >/dev/null || { "$engine" logs "$container" | tail >&2; fail "pod $pod_ip not ready"; }
-note "podman kube play: pod $pod ($("$engine" pod ps --format '{{.Name}}' | grep -c '^balance-id-pod') pod(s)) ready at $pod_ip after $(since "$t0") s; user $("$engine" exec "$container" id -u)"
-sed -n 's/^ *token: *"\(.*\)"/\1/p' "$repo/docker/k8s/secret.yaml" > "$work/kube-token"
-BALANCE_ID_TOKEN_FILE="$work/kube-token" BALANCE_ID_FORCE_PY=1 bash "$repo/scripts/grpcurl-smoke.sh" "$pod_ip:50051" | tail -n 1
-note "grpcurl-smoke.sh against the pod (token from the Secret): passed"
+pods=($("$engine" pod ps --format '{{.Name}}' | grep '^balance-id-pod' | sort))
+[ ${#pods[@]} -gt 0 ] || fail "kube play: no balance-id pod"
+ips=()
+for pod in "${pods[@]}"; do
+  c="$pod-balance-id-server"
+  ip="$("$engine" inspect "$c" --format '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}')"
+  for _ in $(seq 1 60); do curl -fsS "http://$ip:8080/readyz" >/dev/null 2>&1 && break; sleep 1; done
+  curl -fsS "http://$ip:8080/readyz" >/dev/null || { "$engine" logs "$c" | tail >&2; fail "pod $pod ($ip) not ready"; }
+  ips+=("$ip")
+done
+note "podman kube play: ${#pods[@]} pods (Deployment replicas) ready after $(since "$t0") s at ${ips[*]}; user $("$engine" exec "${pods[0]}-balance-id-server" id -u)"
+BALANCE_ID_TOKEN_FILE="$work/kube-secret/token" BALANCE_ID_FORCE_PY=1 bash "$repo/scripts/grpcurl-smoke.sh" "${ips[0]}:50051" | tail -n 1
+note "grpcurl-smoke.sh against pod ${pods[0]} (token from the Secret's key): passed"
 "$engine" kube down "$kube" >/dev/null 2>&1; kube_up=""
 note "podman kube down: done"
 

@@ -2,7 +2,8 @@
 # Cohort throughput from CSV files on disk to summary.csv against one local
 # balance-id-server: generates SUBJECTS x 5 trials x 9000 samples x 4
 # channels (skipped when DIR already holds them), starts the server on
-# free ports with a fresh cache, and times `balance-id cohort`.
+# free ports with a fresh cache, and times `balance-id cohort`; prints the
+# server's CPU time too (subjects per CPU-second = per-core throughput).
 #   cohort_throughput.sh BUILD_DIR [SUBJECTS=1000] [DIR=/tmp/bid-cohort-bench] [extra cohort flags]
 set -euo pipefail
 build="$1"; subjects="${2:-1000}"; dir="${3:-/tmp/bid-cohort-bench-$subjects}"; shift $(( $# < 3 ? $# : 3 ))
@@ -24,3 +25,8 @@ start=$(date +%s.%N)
 end=$(date +%s.%N)
 echo "wall time: $(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }') s for $subjects subjects"
 echo "summary rows: $(($(wc -l < "$work/out/summary.csv") - 1))"
+# The server's CPU time (utime + stime, fields 14 and 15 of /proc/PID/stat,
+# in clock ticks) over start-up and the cohort: subjects per CPU-second is
+# the per-core throughput, unaffected by other load on a shared machine.
+cpu_s="$(awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f", ($14 + $15) / hz }' "/proc/$server_pid/stat")"
+echo "server CPU: $cpu_s s; $(awk -v n="$subjects" -v c="$cpu_s" 'BEGIN { printf "%.1f", n / c }') subjects per CPU-second"

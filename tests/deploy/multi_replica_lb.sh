@@ -122,11 +122,13 @@ victim_pid="${replica_pids[1]}"
 IFS=: read -r _ victim_rest victim_grpc <<<"${replicas[1]}"
 quarter=$(( subjects / 4 ))
 for _ in $(seq 1 600); do
-  done_grpc=$(wc -l < "$work/lb-grpc/journal.jsonl" 2>/dev/null || echo 0)
+  done_grpc=$(cat "$work/lb-grpc/journal.jsonl" 2>/dev/null | wc -l)
   done_rest=$(find "$work/lb-rest" -name '*.csv' 2>/dev/null | wc -l)
   [ "$done_grpc" -ge "$quarter" ] && [ "$done_rest" -ge "$quarter" ] && break
   sleep 0.05
 done
+[ "$done_grpc" -lt "$subjects" ] && [ "$done_rest" -lt "$subjects" ] \
+  || fail "a cohort finished before the kill ($done_grpc gRPC, $done_rest REST of $subjects): give each subject more work"
 curl -fsS "http://127.0.0.1:$victim_rest/metrics" > "$work/victim-before-kill.prom" || true
 kill -KILL "$victim_pid"
 wait "$victim_pid" 2>/dev/null || true
