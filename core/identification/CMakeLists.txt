@@ -18,4 +18,5 @@ set_source_files_properties(lag_products.cc PROPERTIES
 target_sources(bid_identification PRIVATE
   gmm_estimator.cc
   iterative_diagnostics.cc
+  anderson_acceleration.cc
   ml_estimator.cc)

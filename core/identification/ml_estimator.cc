@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "core/common/check.h"
+#include "core/identification/anderson_acceleration.h"
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
 #include "core/identification/gmm_estimator.h"
@@ -294,6 +295,55 @@ struct Packing {
   }
 };
 
+// Coordinates for Anderson acceleration: F scaled as in Packing, the
+// variances on a log scale (matrix log of Sigma_u or Q, log r_i), each
+// relative to its start. Extrapolating the variances linearly can push them
+// onto their floor, where EM then creeps (a variance near 0 moves by a
+// factor per step) and the step test stops far from the maximum; on the log
+// scale every combination is a positive variance.
+struct LogPacking {
+  double f_scale = 1, noise_scale = 1;
+  VectorXd r_scale;
+
+  explicit LogPacking(const Params& start)
+      : f_scale(std::max(start.f.norm(), 1e-300)),
+        noise_scale(std::max(start.noise.norm(), 1e-300)),
+        r_scale(start.r.cwiseMax(1e-300)) {}
+
+  // exp or log of a symmetric matrix through its eigen-decomposition.
+  template <typename Fn>
+  static MatrixXd Spectral(const MatrixXd& m, Fn fn) {
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(Symmetric(m));
+    const VectorXd d = eig.eigenvalues().unaryExpr(fn);
+    return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
+  }
+
+  VectorXd Pack(const Params& th) const {
+    const MatrixXd log_noise = Spectral(th.noise / noise_scale, [](double x) {
+      return std::log(std::max(x, 1e-300));
+    });
+    VectorXd v(th.f.size() + th.noise.size() + th.r.size());
+    v << Eigen::Map<const VectorXd>(th.f.data(), th.f.size()) / f_scale,
+        Eigen::Map<const VectorXd>(log_noise.data(), log_noise.size()),
+        th.r.cwiseQuotient(r_scale).array().log().matrix();
+    return v;
+  }
+  Params Unpack(const VectorXd& v, const Params& shape) const {
+    Params th = shape;
+    Eigen::Index o = 0;
+    th.f = f_scale * Eigen::Map<const MatrixXd>(v.data(), shape.f.rows(),
+                                                shape.f.cols());
+    o += shape.f.size();
+    th.noise = noise_scale *
+               Spectral(Eigen::Map<const MatrixXd>(v.data() + o, shape.noise.rows(),
+                                                   shape.noise.cols()),
+                        [](double x) { return std::exp(std::min(x, 700.0)); });
+    o += shape.noise.size();
+    th.r = v.segment(o, shape.r.size()).array().exp().matrix().cwiseProduct(r_scale);
+    return th;
+  }
+};
+
 double SpectralRadius(const MatrixXd& a) {
   return a.eigenvalues().cwiseAbs().maxCoeff();
 }
@@ -302,16 +352,17 @@ struct EmResult {
   Params theta;
   double log_likelihood = -std::numeric_limits<double>::infinity();
   int iterations = 0;
+  int rejected_steps = 0;
   bool converged = false;
 };
 
-// EM from `start`, plain or SQUAREM-accelerated.
+// EM from `start`: plain, SQUAREM- or Anderson-accelerated.
 class Em {
  public:
   Em(const std::vector<MatrixXd>& zt, const Structure& st, const Floors& fl)
       : zt_(zt), st_(st), fl_(fl) {}
 
-  EmResult Run(Params theta, const MlOptions& options) {
+  EmResult Run(const Params& theta, const MlOptions& options) {
     EmResult out;
     Moments mo;
     if (!Evaluate(theta, &mo)) {
@@ -319,8 +370,69 @@ class Em {
                              "the starting estimate gives no steady-state "
                              "Kalman filter (unstable or degenerate start)");
     }
-    const Packing packing(theta);
-    int used = 1;
+    out.theta = theta;
+    out.iterations = 1;
+    switch (options.acceleration) {
+      case MlAcceleration::kAnderson: RunAnderson(options, mo, out); break;
+      case MlAcceleration::kSquarem: RunSquarem(options, mo, out); break;
+      case MlAcceleration::kNone: RunSquarem(options, mo, out, false); break;
+    }
+    out.log_likelihood = mo.log_likelihood;
+    return out;
+  }
+
+ private:
+  // `mo` holds the E-step at out.theta on entry and on return.
+  void RunAnderson(const MlOptions& options, Moments& mo, EmResult& out) {
+    const LogPacking packing(out.theta);
+    AndersonAcceleration mixer(options.anderson_memory);
+    double best = mo.log_likelihood;
+    Params& theta = out.theta;
+    int& used = out.iterations;
+    while (used < options.max_iterations) {
+      const Params theta1 = MStep(mo, st_, fl_);
+      if (RelativeChange(theta1, theta) <= options.tolerance) {
+        out.converged = true;
+        return;
+      }
+      const bool plain = mixer.history() == 0;
+      Params trial = packing.Unpack(
+          mixer.Next(packing.Pack(theta), packing.Pack(theta1)), theta);
+      Moments trial_mo;
+      bool ok;
+      if (plain) {
+        trial = theta1;
+        ok = Evaluate(trial, &trial_mo);
+      } else {
+        trial.noise = ProjectPsd(trial.noise, fl_.noise);
+        trial.r = trial.r.cwiseMax(fl_.r);
+        ok = SpectralRadius(st_.A(trial)) < 1.0 && Evaluate(trial, &trial_mo);
+      }
+      if (ok) ++used;
+      // Anderson steps are not monotone; one that stays within
+      // anderson_slack nats of the best point seen keeps the history.
+      if (ok && (plain || trial_mo.log_likelihood >= best - options.anderson_slack)) {
+        theta = std::move(trial);
+        mo = std::move(trial_mo);
+        best = std::max(best, mo.log_likelihood);
+        continue;
+      }
+      if (plain) return;  // even the EM step is degenerate
+      ++out.rejected_steps;
+      mixer.Reset();
+      if (used >= options.max_iterations || !Evaluate(theta1, &trial_mo)) return;
+      ++used;
+      theta = theta1;
+      mo = std::move(trial_mo);
+      best = std::max(best, mo.log_likelihood);
+    }
+  }
+
+  void RunSquarem(const MlOptions& options, Moments& mo, EmResult& out,
+                  bool squarem = true) {
+    const Packing packing(out.theta);
+    Params& theta = out.theta;
+    int& used = out.iterations;
     while (used < options.max_iterations) {
       const Params theta1 = MStep(mo, st_, fl_);
       if (RelativeChange(theta1, theta) <= options.tolerance) {
@@ -328,7 +440,7 @@ class Em {
         break;
       }
       Moments mo1;
-      if (!options.squarem || used + 2 > options.max_iterations) {
+      if (!squarem || used + 2 > options.max_iterations) {
         if (!Evaluate(theta1, &mo1)) break;
         ++used;
         theta = theta1;
@@ -376,13 +488,8 @@ class Em {
         mo = std::move(mo1);
       }
     }
-    out.theta = theta;
-    out.log_likelihood = mo.log_likelihood;
-    out.iterations = used;
-    return out;
   }
 
- private:
   bool Evaluate(const Params& theta, Moments* mo) {
     const MatrixXd a = st_.A(theta);
     if (!AllFinite(a) || !AllFinite(theta.noise) || !AllFinite(theta.r)) {
@@ -472,6 +579,17 @@ bool MlOptions::IsValid(std::string* error) const {
     return fail("start_lags must be in [1, 200]");
   }
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (acceleration != MlAcceleration::kNone &&
+      acceleration != MlAcceleration::kSquarem &&
+      acceleration != MlAcceleration::kAnderson) {
+    return fail("acceleration must be a known MlAcceleration");
+  }
+  if (anderson_memory < 1 || anderson_memory > 100) {
+    return fail("anderson_memory must be in [1, 100]");
+  }
+  if (!(std::isfinite(anderson_slack) && anderson_slack >= 0.0)) {
+    return fail("anderson_slack must be finite and >= 0");
+  }
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
     return fail("tolerance must be finite and in (0, 1)");
   }
@@ -516,6 +634,7 @@ MlEstimate EstimateMl(const TrialSet& data, const MlOptions& options) {
   MlSummary& s = estimate.summary;
   s.log_likelihood = fit.log_likelihood;
   s.iterations = fit.iterations;
+  s.rejected_steps = fit.rejected_steps;
   s.converged = fit.converged;
   s.measurement_noise_sd = fit.theta.r.cwiseSqrt();
   s.process_noise_covariance = fit.theta.noise;

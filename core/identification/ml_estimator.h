@@ -42,6 +42,13 @@ enum class MlStart {
   kGmm,  ///< two-step GMM with start_lags lag equations (gmm_estimator.h)
 };
 
+/// How the EM iteration is accelerated.
+enum class MlAcceleration {
+  kNone,     ///< plain EM (monotone, slow where the noise is large)
+  kSquarem,  ///< SQUAREM, Varadhan & Roland 2008, scheme S3
+  kAnderson, ///< Anderson acceleration (anderson_acceleration.h)
+};
+
 struct MlOptions {
   MlStructure structure = MlStructure::kSemiImplicitEuler;
   MlStart start = MlStart::kCr;
@@ -52,13 +59,24 @@ struct MlOptions {
   int max_iterations = 3000;
   /// Converged when one EM step changes every parameter block (A or F; Q or
   /// Sigma_u; r) by less than tolerance relative to the block's norm.
-  /// EM creeps where the noise is as large as the sway; on the paper's DIP
-  /// (case 1, sigma_v = 0.005) 1e-6 took 340-420 E-steps and its e_K was
-  /// within 0.06 percentage points of tolerance 1e-8 (8000-20000 E-steps).
+  /// Plain EM creeps where the noise is as large as the sway (its step is
+  /// then far smaller than its distance to the maximum); Anderson
+  /// acceleration reaches the same test much closer to the maximum.
   double tolerance = 1e-6;
-  /// SQUAREM extrapolation (Varadhan & Roland 2008, scheme S3, with
-  /// monotone backtracking on the likelihood): about 5x fewer E-steps.
-  bool squarem = true;
+  /// kAnderson: one E-step per iteration, a step that lowers the
+  /// log-likelihood is replaced by the plain EM step and the history reset
+  /// (so the likelihood never falls). kSquarem: monotone backtracking on the
+  /// likelihood, blocks scaled to their start size. On the paper's DIP
+  /// (tests, docs/identification.md) Anderson needs several times fewer
+  /// E-steps than SQUAREM.
+  MlAcceleration acceleration = MlAcceleration::kAnderson;
+  /// Difference pairs kept by kAnderson (the structured DIP model has 15
+  /// parameters; memory >= that makes it GMRES-like near the maximum).
+  int anderson_memory = 15;
+  /// kAnderson keeps an accelerated step whose log-likelihood is at most
+  /// this many nats below the best point seen (a 95 % likelihood interval
+  /// is ~2 nats wide); larger drops reset it to the EM step. 0 = monotone.
+  double anderson_slack = 1.0;
   /// Subtract each trial's mean first (the model is zero-mean).
   bool remove_mean = true;
   /// Leave-one-trial-out jackknife: EM re-run on each n_T - 1 subset,
@@ -76,6 +94,8 @@ struct MlSummary {
   double log_likelihood = 0.0;
   /// E-steps used (each is one filter + smoother pass over every trial).
   int iterations = 0;
+  /// Accelerated steps rejected (each costs one extra E-step).
+  int rejected_steps = 0;
   bool converged = false;
   /// Estimated measurement-noise SD per channel, sqrt(r_i).
   Eigen::VectorXd measurement_noise_sd;

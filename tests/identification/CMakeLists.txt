@@ -19,6 +19,6 @@ bid_add_gtest(lag_products_isa_tests
   LIBS bid_identification
   LABELS identification)
 bid_add_gtest(identification_ml_gmm_tests
-  SOURCES ml_gmm_test.cc
+  SOURCES ml_gmm_test.cc anderson_acceleration_test.cc
   LIBS bid_identification bid_control
   LABELS identification)

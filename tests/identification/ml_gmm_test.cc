@@ -189,6 +189,38 @@ TEST(MlEstimator, WarnsWhenNotConverged) {
   EXPECT_TRUE(ml.diagnostics.HasWarning(IterativeWarningCode::kNotConverged));
 }
 
+TEST(MlEstimator, AcceleratedEmReachesThePlainEmFixedPoint) {
+  // Plain EM is the reference: each step raises the likelihood, and run to
+  // a tight tolerance on a small problem it reaches the maximum. Anderson
+  // and SQUAREM must land on the same point, Anderson with fewer E-steps.
+  testing::LinearSystemSpec spec;
+  spec.A = TwoByTwo(0.9, 0.1, -0.1, 0.8);
+  spec.measurement_sd = 1.0;
+  const TrialSet data = testing::SimulateTrials(spec, 3, 2000, 7);
+  MlOptions options = GeneralOptions();
+  options.tolerance = 1e-10;
+  options.max_iterations = 20000;
+  options.acceleration = MlAcceleration::kNone;
+  const MlEstimate plain = EstimateMl(data, options);
+  ASSERT_TRUE(plain.summary.converged);
+  for (MlAcceleration kind : {MlAcceleration::kSquarem, MlAcceleration::kAnderson}) {
+    options.acceleration = kind;
+    const MlEstimate fast = EstimateMl(data, options);
+    SCOPED_TRACE(static_cast<int>(kind));
+    ASSERT_TRUE(fast.summary.converged);
+    // Tolerance 1e-10 per step; plain EM's remaining distance is that over
+    // (1 - rate), rate <= 0.999 here: 1e-6 relative on A, and the
+    // likelihood is flat to second order there.
+    EXPECT_LT((fast.A - plain.A).norm(), 1e-6 * plain.A.norm());
+    EXPECT_NEAR(fast.summary.log_likelihood, plain.summary.log_likelihood, 1e-6);
+    EXPECT_LT(fast.summary.iterations, plain.summary.iterations);
+  }
+  options.acceleration = MlAcceleration::kAnderson;
+  const int anderson = EstimateMl(data, options).summary.iterations;
+  options.acceleration = MlAcceleration::kSquarem;
+  EXPECT_LT(anderson, EstimateMl(data, options).summary.iterations);
+}
+
 TEST(MlEstimator, RejectsBadOptionsAndOddChannelsForTheStructuredModel) {
   MlOptions options;
   std::string error;
@@ -199,6 +231,10 @@ TEST(MlEstimator, RejectsBadOptionsAndOddChannelsForTheStructuredModel) {
   options = MlOptions();
   options.tolerance = 0.0;
   EXPECT_FALSE(options.IsValid(&error));
+  options = MlOptions();
+  options.anderson_memory = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("anderson_memory"), std::string::npos);
 
   TrialSet odd;
   odd.trials = {Eigen::MatrixXd::Random(100, 3)};
