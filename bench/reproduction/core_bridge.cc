@@ -1,5 +1,7 @@
 #include "bench/reproduction/core_bridge.h"
 
+#include <stdexcept>
+
 #include "core/control/controller_gain.h"
 #include "core/control/dip_model.h"
 #include "core/control/dip_simulator.h"
@@ -7,6 +9,8 @@
 #include "core/control/lqr.h"
 #include "core/control/scalar_simulator.h"
 #include "core/identification/estimators.h"
+#include "core/identification/gmm_estimator.h"
+#include "core/identification/ml_estimator.h"
 #include "core/identification/trials.h"
 
 namespace balance::reproduction {
@@ -51,6 +55,38 @@ Eigen::MatrixXd EstimateClosedLoop(const std::vector<Eigen::MatrixXd>& trials, d
   if (m == 0) return identification::EstimateOls(data, options).A;  // eq. (21)
   options.m = m;
   return identification::EstimateCr(data, options).A;  // eq. (9)
+}
+
+Eigen::MatrixXd EstimateClosedLoopWith(ClosedLoopEstimator estimator,
+                                       const std::vector<Eigen::MatrixXd>& trials, double dt,
+                                       int lags) {
+  switch (estimator) {
+    case ClosedLoopEstimator::kOls: return EstimateClosedLoop(trials, dt, 0);
+    case ClosedLoopEstimator::kCr: return EstimateClosedLoop(trials, dt, lags);
+    case ClosedLoopEstimator::kGmm: {
+      identification::TrialSet data;
+      data.trials = trials;
+      data.sample_period = dt;
+      identification::GmmOptions options;
+      options.lags = lags;
+      options.compute_standard_errors = false;
+      return identification::EstimateGmm(data, options).A;
+    }
+    case ClosedLoopEstimator::kMl: {
+      identification::TrialSet data;
+      data.trials = trials;
+      data.sample_period = dt;
+      identification::MlOptions options;
+      const bool positions_then_velocities = trials.front().cols() % 2 == 0;
+      options.structure = positions_then_velocities
+                              ? identification::MlStructure::kSemiImplicitEuler
+                              : identification::MlStructure::kGeneral;
+      options.start_lags = lags;
+      options.compute_standard_errors = false;
+      return identification::EstimateMl(data, options).A;
+    }
+  }
+  throw std::invalid_argument("EstimateClosedLoopWith: unknown estimator");
 }
 
 DipTruth MakeDipTruth(LqrCase c) {

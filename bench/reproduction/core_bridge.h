@@ -26,6 +26,16 @@ std::vector<Eigen::MatrixXd> SimulateDipTrials(const DipTruth& truth, double sig
 /// m == 0, CR(m) eq. (9) otherwise; H = I, trial means removed.
 Eigen::MatrixXd EstimateClosedLoop(const std::vector<Eigen::MatrixXd>& trials, double dt, int m);
 
+/// The same from one of the estimators beyond the paper (ClosedLoopEstimator):
+/// kOls and kCr as EstimateClosedLoop, kGmm two-step GMM with `lags` lag
+/// equations, kMl maximum likelihood by EM with the semi-implicit-Euler
+/// structure when the trials have positions then velocities (even channel
+/// count > 1) and the general model otherwise; default options otherwise,
+/// no jackknife.
+Eigen::MatrixXd EstimateClosedLoopWith(ClosedLoopEstimator estimator,
+                                       const std::vector<Eigen::MatrixXd>& trials, double dt,
+                                       int lags);
+
 /// The paper's pipeline from a discrete closed-loop estimate: App. 4
 /// (semi-implicit Euler inverse), first n/2 rows replaced by [0 I], then
 /// eq. (13) K_x = B_c^+ (A_c - A_cl_hat).

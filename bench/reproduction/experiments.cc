@@ -34,19 +34,35 @@ std::vector<ScalarCellResult> RunScalarCell(double a, double sigma_r, int n_tria
                                             int iterations, const std::vector<ScalarMethod>& methods,
                                             uint64_t seed, uint64_t cell, int threads) {
   const size_t k = methods.size();
-  std::vector<double> estimates(static_cast<size_t>(iterations) * k);
+  std::vector<double> estimates(static_cast<size_t>(iterations) * k,
+                                std::numeric_limits<double>::quiet_NaN());
   ParallelFor(iterations, threads, [&](int it) {
     const std::vector<Eigen::MatrixXd> trials =
         SimulateScalarTrials(a, /*sigma_w=*/1.0, /*sigma_v=*/sigma_r, n_trials, samples,
                              IterationSeed(seed, cell, it));
     for (size_t j = 0; j < k; ++j) {
-      estimates[it * k + j] = EstimateClosedLoop(trials, 1.0, methods[j].m)(0, 0);
+      const ScalarMethod& method = methods[j];
+      if (method.estimator == ClosedLoopEstimator::kCr) {
+        estimates[it * k + j] = EstimateClosedLoop(trials, 1.0, method.m)(0, 0);
+        continue;
+      }
+      try {
+        estimates[it * k + j] =
+            EstimateClosedLoopWith(method.estimator, trials, 1.0, method.m)(0, 0);
+      } catch (const std::runtime_error&) {
+        // left NaN: counted in `failures`
+      }
     }
   });
   std::vector<ScalarCellResult> out;
   for (size_t j = 0; j < k; ++j) {
     std::vector<double> err, abs_err;
+    int failures = 0;
     for (int it = 0; it < iterations; ++it) {
+      if (std::isnan(estimates[it * k + j])) {
+        ++failures;
+        continue;
+      }
       err.push_back(estimates[it * k + j] - a);
       abs_err.push_back(std::abs(err.back()));
     }
@@ -57,6 +73,7 @@ std::vector<ScalarCellResult> RunScalarCell(double a, double sigma_r, int n_tria
     r.method = methods[j].name;
     r.m = methods[j].m;
     r.iterations = iterations;
+    r.failures = failures;
     MeanAndSd(err, &r.mean_error, &r.sd_error);
     MeanAndSd(abs_err, &r.mean_abs_error, &r.sd_abs_error);
     out.push_back(r);

@@ -15,10 +15,17 @@ namespace balance::reproduction {
 
 // ---------------------------------------------------------------- scalar ---
 
-/// Estimator applied to scalar trials: OLS eq. (21) or CR(m) eq. (9).
+/// Closed-loop estimators: the paper's OLS eq. (21) and CR(m) eq. (9), and
+/// two beyond it (core/identification): two-step GMM over the lag equations
+/// and maximum likelihood by EM with a Kalman smoother.
+enum class ClosedLoopEstimator { kOls, kCr, kGmm, kMl };
+
+/// Estimator applied to scalar trials: OLS eq. (21) or CR(m) eq. (9) by
+/// default; `estimator` selects GMM (m lag equations) or ML (CR(m) start).
 struct ScalarMethod {
   std::string name;  // "OLS", "CR(1)", ...
-  int m = 0;         // 0 = OLS
+  int m = 0;         // 0 = OLS (with kCr)
+  ClosedLoopEstimator estimator = ClosedLoopEstimator::kCr;
 };
 
 /// Fig. 1: x_{t+1} = a x_t + w_t, z_t = x_t + v_t (g = h = 1, eq. 14),
@@ -44,6 +51,9 @@ struct ScalarCellResult {
   double mean_error = 0, sd_error = 0;
   double mean_abs_error = 0, sd_abs_error = 0;
   int iterations = 0;
+  /// Iterations whose estimator threw (not in the means; only the iterative
+  /// estimators can, e.g. EM from an unstable start).
+  int failures = 0;
 };
 
 /// The a grid of Fig. 1: "a in (-1, 1) with a finite resolution of 0.1".

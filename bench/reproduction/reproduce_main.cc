@@ -1,8 +1,10 @@
 // reproduce: regenerates Figs. 1, 2, 4 and 5 of Lee, Zhang & Hogan 2021 as
-// CSV + SVG and, for --figure all, docs/REPRODUCTION.md.
+// CSV + SVG and, for --figure all, docs/REPRODUCTION.md; with --estimators
+// also the GMM / ML comparison (estimator_comparison.h), which is the slow
+// part and therefore opt-in (the doc is regenerated with it).
 //
-//   reproduce --figure all|1|2|4|5 --out docs/figures [--quick]
-//             [--threads N] [--doc PATH]
+//   reproduce --figure all|1|2|4|5|estimators --out docs/figures [--quick]
+//             [--estimators] [--threads N] [--doc PATH]
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <string>
 
 #include "bench/reproduction/csv_table.h"
+#include "bench/reproduction/estimator_report.h"
 #include "bench/reproduction/experiments.h"
 #include "bench/reproduction/figures.h"
 #include "bench/reproduction/report.h"
@@ -20,10 +23,14 @@ namespace br = balance::reproduction;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: reproduce --figure all|1|2|4|5 --out DIR [--quick] [--threads N] [--doc PATH]\n"
-    "  --figure   which figure of Lee, Zhang & Hogan 2021 to reproduce (default all)\n"
+    "usage: reproduce --figure all|1|2|4|5|estimators --out DIR [--quick] [--estimators]\n"
+    "                 [--threads N] [--doc PATH]\n"
+    "  --figure   which figure of Lee, Zhang & Hogan 2021 to reproduce (default all);\n"
+    "             estimators: only the GMM / ML comparison, as Markdown on stdout\n"
+    "  --estimators  with --figure all: add the GMM / ML comparison to the report\n"
     "  --out      directory for figN.csv and figN.svg (default docs/figures)\n"
-    "  --quick    fewer Monte-Carlo iterations (Fig. 1-2: 20, Figs. 4-5: 3), for a smoke run\n"
+    "  --quick    fewer Monte-Carlo iterations (Fig. 1-2 and the scalar comparison: 20,\n"
+    "             Figs. 4-5 and their comparison: 3), for a smoke run\n"
     "  --threads  worker threads, 0 = all cores (default 0); results do not depend on it\n"
     "  --doc      markdown report path for --figure all (default DIR/../REPRODUCTION.md)\n";
 
@@ -32,6 +39,7 @@ struct Args {
   std::string out = "docs/figures";
   std::string doc;
   bool quick = false;
+  bool estimators = false;
   int threads = 0;
 };
 
@@ -55,6 +63,8 @@ bool Parse(int argc, char** argv, Args* args, std::string* error) {
       if (!value(&args->doc)) return false;
     } else if (flag == "--quick") {
       args->quick = true;
+    } else if (flag == "--estimators") {
+      args->estimators = true;
     } else if (flag == "--threads") {
       if (!value(&threads)) return false;
       char* end = nullptr;
@@ -73,10 +83,11 @@ bool Parse(int argc, char** argv, Args* args, std::string* error) {
     }
   }
   if (args->figure != "all" && args->figure != "1" && args->figure != "2" &&
-      args->figure != "4" && args->figure != "5") {
-    *error = "--figure must be all, 1, 2, 4 or 5";
+      args->figure != "4" && args->figure != "5" && args->figure != "estimators") {
+    *error = "--figure must be all, 1, 2, 4, 5 or estimators";
     return false;
   }
+  if (args->figure == "estimators") args->estimators = true;
   return true;
 }
 
@@ -89,6 +100,22 @@ void Write(const std::string& dir, const std::string& name, const br::CsvTable& 
   br::WriteTextFile(dir + "/" + name + ".csv", csv.ToString());
   br::WriteTextFile(dir + "/" + name + ".svg", br::RenderSvg(svg));
   std::cout << "wrote " << dir << "/" << name << ".csv and .svg\n";
+}
+
+// The GMM / ML comparison on the figures' seeds and on a second seed set
+// (the next seed: IterationSeed hashes it, so the streams are unrelated).
+void RunEstimatorComparison(br::ReproductionResults* r) {
+  r->estimators = true;
+  br::DipGridConfig second4 = r->figure4_config, second5 = r->figure5_config;
+  second4.seed = second5.seed = r->figure4_config.seed + 1;
+  r->estimators_fig4 = br::CompareEstimators(r->figure4_config);
+  r->estimators_fig4_second = br::CompareEstimators(second4);
+  r->estimators_fig5 = br::CompareEstimators(r->figure5_config);
+  r->estimators_fig5_second = br::CompareEstimators(second5);
+  r->scalar_estimators_config = br::ScalarEstimatorConfig(r->figure1_config);
+  const auto start = std::chrono::steady_clock::now();
+  r->scalar_estimators = br::RunScalarSweep(r->scalar_estimators_config);
+  r->seconds_scalar_estimators = SecondsSince(start);
 }
 
 }  // namespace
@@ -139,6 +166,10 @@ int main(int argc, char** argv) {
       Write(args.out, "fig5", br::DipCsv(r.figure5),
             br::DipSvg("Fig. 5 reproduction: DIP case 2, mean errors", r.figure5_config,
                        r.figure5));
+    }
+    if (args.estimators) RunEstimatorComparison(&r);
+    if (args.figure == "estimators") {
+      br::EstimatorSections(r, std::cout);
     }
     if (all) {
       const std::filesystem::path out(args.out);

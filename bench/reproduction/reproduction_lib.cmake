@@ -15,6 +15,8 @@ target_link_libraries(bid_reproduction_io PUBLIC bid_common)
 # Experiment definitions of Lee, Zhang & Hogan 2021 on top of the cores.
 add_library(bid_reproduction STATIC
   ${_bid_repro_dir}/core_bridge.cc
+  ${_bid_repro_dir}/estimator_comparison.cc
+  ${_bid_repro_dir}/estimator_report.cc
   ${_bid_repro_dir}/experiments.cc
   ${_bid_repro_dir}/figures.cc
   ${_bid_repro_dir}/report.cc
