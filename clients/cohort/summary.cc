@@ -9,15 +9,10 @@
 #include "balance/v1/balance.pb.h"
 #include "clients/cohort/runner.h"
 #include "clients/io/recording_reader.h"
+#include "clients/io/text_format.h"
 
 namespace balance::clients {
 namespace {
-
-std::string Exact(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
-  return buffer;
-}
 
 std::string Csv(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -11,16 +11,12 @@
 #include "clients/io/delimited_table.h"
 #include "clients/io/input_error.h"
 #include "clients/io/units.h"
+#include "clients/io/text_format.h"
 
 namespace balance::clients {
 namespace {
 
 constexpr std::string_view kXsensFirstLine = "Acquisition frequency:";
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 bool AllDigits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });

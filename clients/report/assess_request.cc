@@ -8,14 +8,10 @@
 #include "clients/cli/flag_checks.h"
 #include "clients/io/input_error.h"
 #include "clients/io/units.h"
+#include "clients/io/text_format.h"
 
 namespace balance::clients {
 namespace {
-
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
 
 size_t ParseIndex(const std::string& text, const std::string& flag) {
   if (text.empty() || !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); })) {

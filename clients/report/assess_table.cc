@@ -1,4 +1,5 @@
 #include "clients/report/assess_table.h"
+#include "clients/io/text_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,6 @@
 namespace balance::clients {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // Left-aligned first column, right-aligned numbers, widths from the content.
 void PrintRows(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
@@ -154,7 +154,7 @@ void PrintAssessTable(const v1::AssessBalanceResponse& r, std::ostream& out) {
     for (const v1::SensorCalibration& c : r.calibration()) {
       std::string bias;
       for (int i = 0; i < c.gyro_bias_rad_per_s_size(); ++i) {
-        bias += (i ? ", " : "") + FormatNumber(c.gyro_bias_rad_per_s(i) * kRadToDeg, 3);
+        bias += (i ? ", " : "") + FormatNumber(c.gyro_bias_rad_per_s(i) * kDegreesPerRadian, 3);
       }
       rows.push_back({std::to_string(c.trial() + 1), std::to_string(c.sensor() + 1),
                       FormatNumber(c.mounting_tilt_deg()), bias, std::to_string(c.still_start_sample()),

@@ -6,11 +6,11 @@
 
 #include "clients/report/assess_table.h"
 #include "core/plot/chart.h"
+#include "clients/io/text_format.h"
 
 namespace balance::clients {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 using plot::Escape;
 
 struct Trace {
@@ -24,7 +24,7 @@ Trace TraceOf(const v1::AssessBalanceResponse& r, int k, bool* has_ml) {
   const v1::Recording& s = r.states();
   *has_ml = r.model() != "double_inverted_pendulum";
   if (k >= s.trials_size() || s.channel_count() < 2) return tr;
-  const double scale = r.model() == "cop" ? 1.0 : kRadToDeg;
+  const double scale = r.model() == "cop" ? 1.0 : kDegreesPerRadian;
   const auto& data = s.trials(k).data();
   const size_t n = static_cast<size_t>(data.size()) / s.channel_count();
   double mean_ap = 0, mean_ml = 0;
@@ -131,7 +131,7 @@ std::string CalibrationSection(const v1::AssessBalanceResponse& r) {
   for (const v1::SensorCalibration& c : r.calibration()) {
     std::string bias;
     for (int i = 0; i < c.gyro_bias_rad_per_s_size(); ++i) {
-      bias += (i ? ", " : "") + FormatNumber(c.gyro_bias_rad_per_s(i) * kRadToDeg, 3);
+      bias += (i ? ", " : "") + FormatNumber(c.gyro_bias_rad_per_s(i) * kDegreesPerRadian, 3);
     }
     h += "<tr>" + Cell(std::to_string(c.trial() + 1), false) + Cell(std::to_string(c.sensor() + 1), false) +
          Cell(FormatNumber(c.mounting_tilt_deg())) + Cell(bias) +

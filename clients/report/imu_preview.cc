@@ -10,17 +10,11 @@
 #include "core/common/check.h"
 #include "core/imu/sway_measures.h"
 #include "core/imu/sway_states.h"
+#include "clients/io/text_format.h"
 
 namespace balance::clients {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-// core's enum names ("LOWER_BACK") in the service's spelling ("lower_back").
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
 
 Eigen::MatrixXd RowMajorN3(const google::protobuf::RepeatedField<double>& v) {
   const Eigen::Index n = v.size() / 3;
@@ -88,12 +82,12 @@ ImuPreview PreviewImu(const v1::ImuRecording& recording) {
         p.trial = static_cast<int>(t);
         p.sensor = static_cast<int>(s);
         p.placement = Lower(imu::ToString(core.trials[t].sensors[s].placement));
-        p.mounting_tilt_deg = c.mounting_tilt_rad * kRadToDeg;
-        for (int i = 0; i < 3; ++i) p.gyro_bias_deg_per_s[i] = c.gyro_bias(i) * kRadToDeg;
+        p.mounting_tilt_deg = c.mounting_tilt_rad * kDegreesPerRadian;
+        for (int i = 0; i < 3; ++i) p.gyro_bias_deg_per_s[i] = c.gyro_bias(i) * kDegreesPerRadian;
         p.still_start = c.still_start;
         p.still_samples = c.still_length;
         p.still_acc_magnitude_sd = c.still_acceleration_magnitude_sd;
-        p.still_gyro_rms_deg_per_s = c.still_angular_rate_rms * kRadToDeg;
+        p.still_gyro_rms_deg_per_s = c.still_angular_rate_rms * kDegreesPerRadian;
         p.saturated_samples = c.saturated_samples;
         preview.sensors.push_back(p);
       }
@@ -102,7 +96,7 @@ ImuPreview PreviewImu(const v1::ImuRecording& recording) {
                                     : imu::IsUpperBodyPlacement(core.trials[t].sensors[0].placement)
                                         ? trial.segment_tilt[0]
                                         : trial.segment_tilt[1];
-      const Eigen::MatrixXd ap_ml = tilt.leftCols(2) * kRadToDeg;
+      const Eigen::MatrixXd ap_ml = tilt.leftCols(2) * kDegreesPerRadian;
       const imu::SwayMeasures m = imu::ComputeSwayMeasures(ap_ml, recording.sample_period_s());
       TrialPreview tp;
       tp.samples = static_cast<int>(ap_ml.rows());

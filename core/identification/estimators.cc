@@ -10,6 +10,7 @@
 
 #include "core/common/check.h"
 #include "core/identification/pseudo_inverse.h"
+#include "core/identification/spectral_radius.h"
 
 namespace balance::identification {
 namespace {
@@ -55,10 +56,7 @@ Eigen::MatrixXd ToStateCoordinates(const Eigen::MatrixXd& a_z,
   return h.fullPivLu().solve(a_z * h);
 }
 
-double SpectralRadius(const Eigen::MatrixXd& a) {
-  if (a.size() == 0) return 0.0;
-  return a.eigenvalues().cwiseAbs().maxCoeff();
-}
+using internal::SpectralRadius;
 
 void AddWarning(EstimateDiagnostics& d, WarningCode code,
                 const std::string& message) {

@@ -9,11 +9,12 @@
 
 #include "core/common/check.h"
 #include "core/identification/pseudo_inverse.h"
+#include "core/identification/spectral_radius.h"
 
 namespace balance::identification {
 namespace {
 
-constexpr const char* kFunction = "EstimateGmm";
+constexpr const char* kEstimateGmm = "EstimateGmm";
 
 // R(p) for p in [-(max_lag), max_lag] from the stacked [R(0)..R(L)].
 Eigen::MatrixXd LagAt(const Eigen::MatrixXd& stacked, int p) {
@@ -21,9 +22,7 @@ Eigen::MatrixXd LagAt(const Eigen::MatrixXd& stacked, int p) {
                 : Eigen::MatrixXd(LagBlock(stacked, -p).transpose());
 }
 
-double SpectralRadius(const Eigen::MatrixXd& a) {
-  return a.eigenvalues().cwiseAbs().maxCoeff();
-}
+using internal::SpectralRadius;
 
 struct StepTwo {
   Eigen::MatrixXd A;
@@ -175,13 +174,13 @@ bool GmmOptions::IsValid(std::string* error) const {
 GmmEstimate EstimateGmmFromAutocorrelation(const Autocorrelation& r,
                                            const GmmOptions& options) {
   std::string error;
-  Require(options.IsValid(&error), kFunction, Argument("options"), error);
-  Require(r.max_lag >= options.lags + 1, kFunction,
+  Require(options.IsValid(&error), kEstimateGmm, Argument("options"), error);
+  Require(r.max_lag >= options.lags + 1, kEstimateGmm,
           Argument("autocorrelation.max_lag"), "must be >= options.lags + 1");
-  Require(r.num_trials() > 0 && r.num_channels > 0, kFunction,
+  Require(r.num_trials() > 0 && r.num_channels > 0, kEstimateGmm,
           Argument("autocorrelation"), "is empty");
   if (!AllFinite(r.mean)) {
-    throw NumericalFailure(kFunction, "autocorrelation",
+    throw NumericalFailure(kEstimateGmm, "autocorrelation",
                            "overflowed; rescale the data");
   }
   // Only lags 0..L+1 enter.
@@ -243,8 +242,8 @@ GmmEstimate EstimateGmmFromAutocorrelation(const Autocorrelation& r,
 
 GmmEstimate EstimateGmm(const TrialSet& data, const GmmOptions& options) {
   std::string error;
-  Require(options.IsValid(&error), kFunction, Argument("options"), error);
-  ValidateTrialSet(data, kFunction, options.lags + 3);
+  Require(options.IsValid(&error), kEstimateGmm, Argument("options"), error);
+  ValidateTrialSet(data, kEstimateGmm, options.lags + 3);
   const Autocorrelation r = internal::ComputeAutocorrelationUnchecked(
       data, options.lags + 1, options.remove_mean);
   return EstimateGmmFromAutocorrelation(r, options);

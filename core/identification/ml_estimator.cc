@@ -15,6 +15,7 @@
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
 #include "core/identification/gmm_estimator.h"
+#include "core/identification/spectral_radius.h"
 
 namespace balance::identification {
 namespace {
@@ -22,7 +23,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-constexpr const char* kFunction = "EstimateMl";
+constexpr const char* kEstimateMl = "EstimateMl";
 constexpr double kLog2Pi = 1.8378770664093453;
 
 // Parameters of the model in the header. For kSemiImplicitEuler `f` holds F
@@ -344,9 +345,7 @@ struct LogPacking {
   }
 };
 
-double SpectralRadius(const MatrixXd& a) {
-  return a.eigenvalues().cwiseAbs().maxCoeff();
-}
+using internal::SpectralRadius;
 
 struct EmResult {
   Params theta;
@@ -366,7 +365,7 @@ class Em {
     EmResult out;
     Moments mo;
     if (!Evaluate(theta, &mo)) {
-      throw NumericalFailure(kFunction, "options.start",
+      throw NumericalFailure(kEstimateMl, "options.start",
                              "the starting estimate gives no steady-state "
                              "Kalman filter (unstable or degenerate start)");
     }
@@ -601,11 +600,11 @@ bool MlOptions::IsValid(std::string* error) const {
 
 MlEstimate EstimateMl(const TrialSet& data, const MlOptions& options) {
   std::string error;
-  Require(options.IsValid(&error), kFunction, Argument("options"), error);
-  ValidateTrialSet(data, kFunction, std::max(3, options.start_lags + 3));
+  Require(options.IsValid(&error), kEstimateMl, Argument("options"), error);
+  ValidateTrialSet(data, kEstimateMl, std::max(3, options.start_lags + 3));
   const int n = NumChannels(data);
   Require(options.structure != MlStructure::kSemiImplicitEuler || n % 2 == 0,
-          kFunction, Argument("options.structure"),
+          kEstimateMl, Argument("options.structure"),
           "SEMI_IMPLICIT_EULER needs positions then velocities (an even "
           "number of channels)");
   const Structure st(options.structure, n, data.sample_period);
@@ -613,7 +612,7 @@ MlEstimate EstimateMl(const TrialSet& data, const MlOptions& options) {
       internal::ComputeAutocorrelationUnchecked(data, 1, options.remove_mean);
   const VectorXd scale = r.Lag(0).diagonal();
   if (!(scale.minCoeff() > 0.0) || !AllFinite(scale)) {
-    throw NumericalFailure(kFunction, "trials",
+    throw NumericalFailure(kEstimateMl, "trials",
                            "a channel is constant (zero variance) or "
                            "overflows; ML needs every channel to vary");
   }

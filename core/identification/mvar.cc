@@ -14,7 +14,7 @@
 namespace balance::identification {
 namespace {
 
-struct Fit {
+struct MvarFit {
   std::vector<Eigen::MatrixXd> coefficients;  // measurement coordinates
   Eigen::MatrixXd noise_covariance;
   double aic = 0.0;
@@ -23,7 +23,7 @@ struct Fit {
 };
 
 // Yule-Walker solve for order p (Appendix 2).
-Fit FitOrder(const Autocorrelation& r, int p, double tolerance,
+MvarFit FitOrder(const Autocorrelation& r, int p, double tolerance,
              double total_samples) {
   const Eigen::Index n = r.num_channels;
   Eigen::MatrixXd toeplitz(n * p, n * p);  // \tilde R
@@ -37,7 +37,7 @@ Fit FitOrder(const Autocorrelation& r, int p, double tolerance,
   const Eigen::MatrixXd r_tilde = r.mean.middleCols(n, n * p);  // [R(1)..R(p)]
   const internal::RightSolve solve =
       internal::SolveRightPseudoInverse(r_tilde, toeplitz, tolerance);
-  Fit fit;
+  MvarFit fit;
   fit.condition_number = solve.condition_number;
   fit.rank = solve.rank;
   fit.noise_covariance = LagBlock(r.mean, 0);
@@ -120,10 +120,10 @@ MvarEstimate EstimateMvarFromAutocorrelation(const Autocorrelation& r,
   }
 
   MvarEstimate estimate;
-  Fit best;
+  MvarFit best;
   const int first = options.order > 0 ? options.order : 1;
   for (int p = first; p <= largest; ++p) {
-    Fit fit = FitOrder(r, p, options.pinv_relative_tolerance, total);
+    MvarFit fit = FitOrder(r, p, options.pinv_relative_tolerance, total);
     estimate.aic.push_back(fit.aic);
     if (p == first || fit.aic < best.aic) {
       best = std::move(fit);

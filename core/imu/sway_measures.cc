@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <complex>
 #include <vector>
 
@@ -13,8 +14,7 @@
 namespace balance::imu {
 namespace {
 
-constexpr const char* kFn = "ComputeSwayMeasures";
-constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kComputeSwayMeasures = "ComputeSwayMeasures";
 
 Eigen::VectorXd Detrend(const Eigen::VectorXd& x, SwayDetrend mode) {
   const Eigen::Index n = x.size();
@@ -72,7 +72,7 @@ double Diameter(const Eigen::VectorXd& ap, const Eigen::VectorXd& ml) {
 struct WelchPlan {
   explicit WelchPlan(int segment_samples) : window(segment_samples) {
     const int L = segment_samples;
-    for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * kPi * k / L);
+    for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * k / L);
     window_power = window.squaredNorm();
   }
   Eigen::VectorXd window;
@@ -168,15 +168,15 @@ Eigen::VectorXd WelchPsd(const Eigen::Ref<const Eigen::VectorXd>& x, int segment
 SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& samples,
                                  double sample_period, const SwayMeasureOptions& options) {
   std::string error;
-  Require(options.IsValid(&error), kFn, Argument("options"), error);
-  Require(std::isfinite(sample_period) && sample_period > 0.0 && sample_period <= 1.0, kFn,
+  Require(options.IsValid(&error), kComputeSwayMeasures, Argument("options"), error);
+  Require(std::isfinite(sample_period) && sample_period > 0.0 && sample_period <= 1.0, kComputeSwayMeasures,
           Argument("sample_period"), "must be in (0, 1] s");
-  Require(samples.cols() == 2, kFn, Argument("samples"), "must have 2 columns (AP, ML)");
+  Require(samples.cols() == 2, kComputeSwayMeasures, Argument("samples"), "must have 2 columns (AP, ML)");
   const Eigen::Index n = samples.rows();
-  Require(n >= 4, kFn, Argument("samples"), "has ", n, " rows; at least 4 are needed");
+  Require(n >= 4, kComputeSwayMeasures, Argument("samples"), "has ", n, " rows; at least 4 are needed");
   const bool finite = samples.allFinite();  // one pass; the row only on failure
   for (Eigen::Index r = 0; !finite && r < n; ++r) {
-    Require(samples.row(r).allFinite(), kFn, Argument("samples"), "row ", r,
+    Require(samples.row(r).allFinite(), kComputeSwayMeasures, Argument("samples"), "row ", r,
             " is not finite (NaN or Inf)");
   }
   int segment = options.psd_segment_samples;
@@ -184,7 +184,7 @@ SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& sample
     segment = 4;
     while (2 * segment <= std::min<Eigen::Index>(n, 2048)) segment *= 2;
   }
-  Require(segment <= n, kFn, Argument("options.psd_segment_samples"), "is ", segment,
+  Require(segment <= n, kComputeSwayMeasures, Argument("options.psd_segment_samples"), "is ", segment,
           "; samples has only ", n, " rows");
 
   const Eigen::VectorXd ap = Detrend(samples.col(0), options.detrend);
@@ -220,7 +220,7 @@ SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& sample
   const double s_apml = ((ap.array() - ap.mean()) * (ml.array() - ml.mean())).sum() / N;
   m.f_quantile = FQuantileTwoDof(options.confidence, N - 2.0);
   m.confidence_ellipse_area =
-      2.0 * kPi * m.f_quantile * std::sqrt(std::max(0.0, s_ap * s_ml - s_apml * s_apml));
+      2.0 * std::numbers::pi * m.f_quantile * std::sqrt(std::max(0.0, s_ap * s_ml - s_apml * s_apml));
 
   WelchPlan plan(segment);
   FrequencyMeasures(ap, &plan, sample_period, options, &m.ap);

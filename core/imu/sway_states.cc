@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <tuple>
 
@@ -13,8 +14,7 @@
 namespace balance::imu {
 namespace {
 
-constexpr const char* kFn = "DeriveSwayStates";
-constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kDeriveSwayStates = "DeriveSwayStates";
 
 std::string SensorPath(int trial, int sensor) {
   return "trials[" + std::to_string(trial) + "].sensors[" + std::to_string(sensor) + "]";
@@ -47,34 +47,34 @@ void CheckAndConvert(const ImuSensorRecording& s, const std::string& path, doubl
                      const ImuOptions& options, SiSamples* out) {
   Require(s.placement != SensorPlacement::kUnspecified &&
               (IsUpperBodyPlacement(s.placement) || IsLowerBodyPlacement(s.placement)),
-          kFn, Argument(path + ".placement"), "must be a known SensorPlacement");
+          kDeriveSwayStates, Argument(path + ".placement"), "must be a known SensorPlacement");
   Require(s.acceleration_unit == AccelerationUnit::kMetersPerSecondSquared ||
               s.acceleration_unit == AccelerationUnit::kStandardGravity,
-          kFn, Argument(path + ".acceleration_unit"), "must be M_PER_S2 or G (never guessed)");
+          kDeriveSwayStates, Argument(path + ".acceleration_unit"), "must be M_PER_S2 or G (never guessed)");
   Require(s.angular_rate_unit == AngularRateUnit::kRadiansPerSecond ||
               s.angular_rate_unit == AngularRateUnit::kDegreesPerSecond,
-          kFn, Argument(path + ".angular_rate_unit"), "must be RAD_PER_S or DEG_PER_S (never guessed)");
+          kDeriveSwayStates, Argument(path + ".angular_rate_unit"), "must be RAD_PER_S or DEG_PER_S (never guessed)");
   const Eigen::Index n = s.acceleration.rows();
-  Require(s.acceleration.cols() == 3, kFn, Argument(path + ".acceleration"), "must have 3 columns");
-  Require(s.angular_rate.cols() == 3, kFn, Argument(path + ".angular_rate"), "must have 3 columns");
-  Require(n >= options.min_samples_per_trial, kFn, Argument(path + ".acceleration"), "has ", n,
+  Require(s.acceleration.cols() == 3, kDeriveSwayStates, Argument(path + ".acceleration"), "must have 3 columns");
+  Require(s.angular_rate.cols() == 3, kDeriveSwayStates, Argument(path + ".angular_rate"), "must have 3 columns");
+  Require(n >= options.min_samples_per_trial, kDeriveSwayStates, Argument(path + ".acceleration"), "has ", n,
           " samples; at least options.min_samples_per_trial = ", options.min_samples_per_trial,
           " are needed");
-  Require(s.angular_rate.rows() == n, kFn, Argument(path + ".angular_rate"), "has ",
+  Require(s.angular_rate.rows() == n, kDeriveSwayStates, Argument(path + ".angular_rate"), "has ",
           s.angular_rate.rows(), " rows; acceleration has ", n);
   const Eigen::Index bad_acc = FirstNonFiniteRow(s.acceleration);
-  Require(bad_acc < 0, kFn, Argument(path + ".acceleration"), "row ", bad_acc,
+  Require(bad_acc < 0, kDeriveSwayStates, Argument(path + ".acceleration"), "row ", bad_acc,
           " is not finite (NaN or Inf)");
   const Eigen::Index bad_gyro = FirstNonFiniteRow(s.angular_rate);
-  Require(bad_gyro < 0, kFn, Argument(path + ".angular_rate"), "row ", bad_gyro,
+  Require(bad_gyro < 0, kDeriveSwayStates, Argument(path + ".angular_rate"), "row ", bad_gyro,
           " is not finite (NaN or Inf)");
   if (s.magnetic_field.size() > 0) {
-    Require(s.magnetic_field.rows() == n && s.magnetic_field.cols() == 3, kFn,
+    Require(s.magnetic_field.rows() == n && s.magnetic_field.cols() == 3, kDeriveSwayStates,
             Argument(path + ".magnetic_field"), "must be empty or N x 3 like acceleration");
   }
   Require(std::isfinite(s.height_above_joint_m) && s.height_above_joint_m >= 0.0 &&
               s.height_above_joint_m <= 3.0,
-          kFn, Argument(path + ".height_above_joint_m"), "must be in [0, 3] m (0: not compensated)");
+          kDeriveSwayStates, Argument(path + ".height_above_joint_m"), "must be in [0, 3] m (0: not compensated)");
   out->acceleration = &s.acceleration;
   if (s.acceleration_unit == AccelerationUnit::kStandardGravity) {
     out->converted_acceleration = s.acceleration * kStandardGravityMps2;
@@ -82,22 +82,22 @@ void CheckAndConvert(const ImuSensorRecording& s, const std::string& path, doubl
   }
   out->angular_rate = &s.angular_rate;
   if (s.angular_rate_unit == AngularRateUnit::kDegreesPerSecond) {
-    out->converted_angular_rate = s.angular_rate * (kPi / 180.0);
+    out->converted_angular_rate = s.angular_rate * (std::numbers::pi / 180.0);
     out->angular_rate = &out->converted_angular_rate;
   }
   out->step = Eigen::VectorXd::Constant(n, sample_period);
   out->step(0) = 0.0;
   if (s.timestamps.size() == 0) return;
   const Argument time_arg(path + ".timestamps");
-  Require(s.timestamps.size() == n, kFn, time_arg, "has ", s.timestamps.size(),
+  Require(s.timestamps.size() == n, kDeriveSwayStates, time_arg, "has ", s.timestamps.size(),
           " entries; acceleration has ", n, " rows");
   for (Eigen::Index k = 0; k < n; ++k) {
-    Require(std::isfinite(s.timestamps(k)), kFn, time_arg, "row ", k, " is not finite");
+    Require(std::isfinite(s.timestamps(k)), kDeriveSwayStates, time_arg, "row ", k, " is not finite");
     if (k == 0) continue;
     const double dt = s.timestamps(k) - s.timestamps(k - 1);
-    Require(dt > 0.0, kFn, time_arg, "row ", k, " is not after row ", k - 1,
+    Require(dt > 0.0, kDeriveSwayStates, time_arg, "row ", k, " is not after row ", k - 1,
             " (timestamps must be strictly increasing)");
-    Require(dt <= 1.5 * sample_period, kFn, time_arg, "row ", k, " follows row ", k - 1,
+    Require(dt <= 1.5 * sample_period, kDeriveSwayStates, time_arg, "row ", k, " follows row ", k - 1,
             " after more than 1.5 sample periods (gap)");
     out->step(k) = dt;
   }
@@ -135,20 +135,20 @@ StillWindow ChooseStillWindow(const SiSamples& si, double sample_period,
   const int n = static_cast<int>(si.acceleration->rows());
   const Argument trial_arg("trials", trial);
   if (o.mode == StillWindowMode::kWholeTrial) {
-    Require(n >= o.min_samples, kFn, trial_arg, "has ", n,
+    Require(n >= o.min_samples, kDeriveSwayStates, trial_arg, "has ", n,
             " samples; the still window needs options.still.min_samples = ", o.min_samples);
     return {0, n};
   }
   const int length = static_cast<int>(std::lround(o.duration_s / sample_period));
-  Require(length >= o.min_samples, kFn, Argument("options.still.duration_s"), "gives ", length,
+  Require(length >= o.min_samples, kDeriveSwayStates, Argument("options.still.duration_s"), "gives ", length,
           " samples; at least options.still.min_samples = ", o.min_samples, " are needed");
   if (o.mode == StillWindowMode::kGiven) {
     const int start = static_cast<int>(std::lround(o.start_s / sample_period));
-    Require(start + length <= n, kFn, Argument("options.still"), "window ends at sample ",
+    Require(start + length <= n, kDeriveSwayStates, Argument("options.still"), "window ends at sample ",
             start + length, " beyond trial ", trial, " (", n, " samples)");
     return {start, length};
   }
-  Require(length <= n, kFn, Argument("options.still.duration_s"), "gives ", length,
+  Require(length <= n, kDeriveSwayStates, Argument("options.still.duration_s"), "gives ", length,
           " samples; trial ", trial, " has ", n);
   return {DetectStillWindowStart(*si.angular_rate, length), length};
 }
@@ -161,23 +161,23 @@ struct TrialLayout {
 TrialLayout ClassifyTrial(const ImuTrial& trial, int index) {
   const Argument arg = Argument("trials", index).Member("sensors");
   const int count = static_cast<int>(trial.sensors.size());
-  Require(count == 1 || count == 2, kFn, arg, "has ", count,
+  Require(count == 1 || count == 2, kDeriveSwayStates, arg, "has ", count,
           " sensors; one (upper body) or two (lower + upper body) are supported");
   TrialLayout layout;
   for (int j = 0; j < count; ++j) {
     const SensorPlacement p = trial.sensors[j].placement;
     if (IsUpperBodyPlacement(p)) {
-      Require(layout.upper < 0, kFn, arg, "has two upper-body sensors; one lower-body sensor is needed");
+      Require(layout.upper < 0, kDeriveSwayStates, arg, "has two upper-body sensors; one lower-body sensor is needed");
       layout.upper = j;
     } else if (IsLowerBodyPlacement(p)) {
-      Require(layout.lower < 0, kFn, arg, "has two lower-body sensors");
+      Require(layout.lower < 0, kDeriveSwayStates, arg, "has two lower-body sensors");
       layout.lower = j;
     } else {
-      Require(false, kFn, Argument(SensorPath(index, j) + ".placement"),
+      Require(false, kDeriveSwayStates, Argument(SensorPath(index, j) + ".placement"),
               "must be a known SensorPlacement");
     }
   }
-  Require(layout.upper >= 0, kFn, arg, "needs an upper-body sensor (LOWER_BACK, PELVIS or TRUNK)");
+  Require(layout.upper >= 0, kDeriveSwayStates, arg, "needs an upper-body sensor (LOWER_BACK, PELVIS or TRUNK)");
   layout.model = count == 1 ? SwayModel::kSingleInvertedPendulum : SwayModel::kDoubleInvertedPendulum;
   return layout;
 }
@@ -201,7 +201,7 @@ CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j,
   const std::string path = SensorPath(i, j);
   SiSamples si;
   CheckAndConvert(sensor, path, dt, options, &si);
-  Require(si.acceleration->rows() == n, kFn, Argument(path + ".acceleration"), "has ",
+  Require(si.acceleration->rows() == n, kDeriveSwayStates, Argument(path + ".acceleration"), "has ",
           si.acceleration->rows(), " samples; sensors[0] of the trial has ", n,
           " (sensors must be sampled together)");
   const Eigen::Matrix3d nominal = NominalSensorToSegment(sensor.axes, path + ".axes");
@@ -226,7 +226,7 @@ CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j,
     const std::string rule = "has " + std::to_string(count) +
                              " rows at full scale (saturated), first at row " +
                              std::to_string(first_row);
-    Require(!sat.fail_on_saturation, kFn, Argument(path + field), rule);
+    Require(!sat.fail_on_saturation, kDeriveSwayStates, Argument(path + field), rule);
     warnings->push_back({ImuWarningCode::kSaturation, i, j, path + field + " " + rule});
   }
 
@@ -243,10 +243,10 @@ CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j,
          << (acc_still ? "" : "SD of |acceleration| above options.still.max_acceleration_magnitude_sd")
          << (!acc_still && !gyro_still ? " and " : "")
          << (gyro_still ? "" : "angular-rate RMS above options.still.max_angular_rate_rms");
-    Require(!options.still.fail_if_not_still, kFn, Argument(path), rule.str());
+    Require(!options.still.fail_if_not_still, kDeriveSwayStates, Argument(path), rule.str());
     warnings->push_back({ImuWarningCode::kStillWindowNotStill, i, j, path + " " + rule.str()});
   }
-  Require(still.mean_acceleration.norm() > 0.1 * kStandardGravityMps2, kFn,
+  Require(still.mean_acceleration.norm() > 0.1 * kStandardGravityMps2, kDeriveSwayStates,
           Argument(path + ".acceleration"),
           "mean over the still window is far below 1 g; gravity direction undefined");
   cal.sensor_to_segment = AlignToGravity(nominal, still.mean_acceleration);
@@ -274,7 +274,7 @@ DerivedTrial DeriveTrial(const ImuRecording& recording, int i, const TrialLayout
                          const ImuOptions& options) {
   const ImuTrial& trial = recording.trials[static_cast<size_t>(i)];
   const TrialLayout layout = ClassifyTrial(trial, i);
-  Require(layout.model == first.model && layout.upper == first.upper, kFn,
+  Require(layout.model == first.model && layout.upper == first.upper, kDeriveSwayStates,
           Argument("trials", i).Member("sensors"), "must have the layout of trials[0]");
   DerivedTrial result;
   SwayTrialStates& out = result.states;
@@ -343,21 +343,21 @@ std::string SwayStatesSummary::BriefReport() const {
   std::ostringstream out;
   out << ToString(model) << ": " << num_trials << " trial(s), " << num_sensors
       << " sensor(s) per trial, " << total_samples << " samples; largest mounting tilt "
-      << max_mounting_tilt_rad * 180.0 / kPi << " deg, largest gyro bias "
+      << max_mounting_tilt_rad * 180.0 / std::numbers::pi << " deg, largest gyro bias "
       << max_gyro_bias_norm << " rad/s; " << num_warnings << " warning(s).";
   return out.str();
 }
 
 SwayStatesResult DeriveSwayStates(const ImuRecording& recording, const ImuOptions& options) {
   std::string error;
-  Require(options.IsValid(&error), kFn, Argument("options"), error);
+  Require(options.IsValid(&error), kDeriveSwayStates, Argument("options"), error);
   const double dt = recording.sample_period;
-  Require(std::isfinite(dt) && dt > 0.0 && dt <= 1.0, kFn, Argument("sample_period"),
+  Require(std::isfinite(dt) && dt > 0.0 && dt <= 1.0, kDeriveSwayStates, Argument("sample_period"),
           "must be in (0, 1] s");
-  Require(!recording.trials.empty(), kFn, Argument("trials"), "must not be empty");
+  Require(!recording.trials.empty(), kDeriveSwayStates, Argument("trials"), "must not be empty");
   Require(std::isfinite(recording.hip_height_m) && recording.hip_height_m >= 0.0 &&
               recording.hip_height_m <= 3.0,
-          kFn, Argument("hip_height_m"), "must be in [0, 3] m (0: not compensated)");
+          kDeriveSwayStates, Argument("hip_height_m"), "must be in [0, 3] m (0: not compensated)");
 
   SwayStatesResult result;
   const TrialLayout first = ClassifyTrial(recording.trials[0], 0);

@@ -1,6 +1,7 @@
 #include "core/imu/synthetic_imu.h"
 
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -10,8 +11,7 @@
 namespace balance::imu {
 namespace {
 
-constexpr const char* kFn = "SynthesizeImu";
-constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kSynthesizeImu = "SynthesizeImu";
 
 // Absolute tilt of one segment over time: angles, rates, accelerations.
 struct SegmentAngles {
@@ -72,20 +72,20 @@ Eigen::Matrix3d SyntheticSensorToSegment(const SyntheticSensorSpec& spec) {
 ImuSensorRecording SynthesizeImu(const Eigen::Ref<const Eigen::MatrixXd>& states,
                                  double sample_period, PendulumKind kind,
                                  const SyntheticSensorSpec& spec) {
-  Require(std::isfinite(sample_period) && sample_period > 0.0 && sample_period <= 1.0, kFn,
+  Require(std::isfinite(sample_period) && sample_period > 0.0 && sample_period <= 1.0, kSynthesizeImu,
           Argument("sample_period"), "must be in (0, 1] s");
-  Require(kind == PendulumKind::kSingle || kind == PendulumKind::kDouble, kFn, Argument("kind"),
+  Require(kind == PendulumKind::kSingle || kind == PendulumKind::kDouble, kSynthesizeImu, Argument("kind"),
           "must be a known PendulumKind");
   const Eigen::Index n = states.rows();
-  Require(n >= 1, kFn, Argument("states"), "must have at least one row");
-  Require(AllFinite(states), kFn, Argument("states"), "must be finite");
+  Require(n >= 1, kSynthesizeImu, Argument("states"), "must have at least one row");
+  Require(AllFinite(states), kSynthesizeImu, Argument("states"), "must be finite");
   if (kind == PendulumKind::kSingle) {
-    Require(states.cols() == 2 || states.cols() == 4, kFn, Argument("states"),
+    Require(states.cols() == 2 || states.cols() == 4, kSynthesizeImu, Argument("states"),
             "must have 2 or 4 columns for a single pendulum");
-    Require(spec.segment == 0, kFn, Argument("spec.segment"), "must be 0 for a single pendulum");
+    Require(spec.segment == 0, kSynthesizeImu, Argument("spec.segment"), "must be 0 for a single pendulum");
   } else {
-    Require(states.cols() == 4, kFn, Argument("states"), "must have 4 columns [q1 q2 q1dot q2dot]");
-    Require(spec.segment == 0 || spec.segment == 1, kFn, Argument("spec.segment"),
+    Require(states.cols() == 4, kSynthesizeImu, Argument("states"), "must have 4 columns [q1 q2 q1dot q2dot]");
+    Require(spec.segment == 0 || spec.segment == 1, kSynthesizeImu, Argument("spec.segment"),
             "must be 0 (link 1) or 1 (link 2)");
   }
   for (const auto& [value, name] :
@@ -93,24 +93,24 @@ ImuSensorRecording SynthesizeImu(const Eigen::Ref<const Eigen::MatrixXd>& states
         std::pair{spec.anterior_offset, "spec.anterior_offset"},
         std::pair{spec.mounting_pitch_rad, "spec.mounting_pitch_rad"},
         std::pair{spec.mounting_roll_rad, "spec.mounting_roll_rad"}}) {
-    Require(std::isfinite(value), kFn, Argument(name), "must be finite");
+    Require(std::isfinite(value), kSynthesizeImu, Argument(name), "must be finite");
   }
-  Require(std::isfinite(spec.link1_length) && spec.link1_length > 0.0, kFn,
+  Require(std::isfinite(spec.link1_length) && spec.link1_length > 0.0, kSynthesizeImu,
           Argument("spec.link1_length"), "must be > 0");
-  Require(std::isfinite(spec.gravity) && spec.gravity > 0.0, kFn, Argument("spec.gravity"),
+  Require(std::isfinite(spec.gravity) && spec.gravity > 0.0, kSynthesizeImu, Argument("spec.gravity"),
           "must be > 0");
-  Require(std::isfinite(spec.acceleration_noise_sd) && spec.acceleration_noise_sd >= 0.0, kFn,
+  Require(std::isfinite(spec.acceleration_noise_sd) && spec.acceleration_noise_sd >= 0.0, kSynthesizeImu,
           Argument("spec.acceleration_noise_sd"), "must be finite and >= 0");
-  Require(std::isfinite(spec.angular_rate_noise_sd) && spec.angular_rate_noise_sd >= 0.0, kFn,
+  Require(std::isfinite(spec.angular_rate_noise_sd) && spec.angular_rate_noise_sd >= 0.0, kSynthesizeImu,
           Argument("spec.angular_rate_noise_sd"), "must be finite and >= 0");
-  Require(AllFinite(spec.acceleration_bias), kFn, Argument("spec.acceleration_bias"), "must be finite");
-  Require(AllFinite(spec.angular_rate_bias), kFn, Argument("spec.angular_rate_bias"), "must be finite");
+  Require(AllFinite(spec.acceleration_bias), kSynthesizeImu, Argument("spec.acceleration_bias"), "must be finite");
+  Require(AllFinite(spec.angular_rate_bias), kSynthesizeImu, Argument("spec.angular_rate_bias"), "must be finite");
   Require(spec.acceleration_unit == AccelerationUnit::kMetersPerSecondSquared ||
               spec.acceleration_unit == AccelerationUnit::kStandardGravity,
-          kFn, Argument("spec.acceleration_unit"), "must be M_PER_S2 or G");
+          kSynthesizeImu, Argument("spec.acceleration_unit"), "must be M_PER_S2 or G");
   Require(spec.angular_rate_unit == AngularRateUnit::kRadiansPerSecond ||
               spec.angular_rate_unit == AngularRateUnit::kDegreesPerSecond,
-          kFn, Argument("spec.angular_rate_unit"), "must be RAD_PER_S or DEG_PER_S");
+          kSynthesizeImu, Argument("spec.angular_rate_unit"), "must be RAD_PER_S or DEG_PER_S");
   const Eigen::Matrix3d sensor_to_segment = SyntheticSensorToSegment(spec);
   const Eigen::Matrix3d segment_to_sensor = sensor_to_segment.transpose();
 
@@ -134,7 +134,7 @@ ImuSensorRecording SynthesizeImu(const Eigen::Ref<const Eigen::MatrixXd>& states
   control::NormalRng rng(spec.seed);
   const double acc_scale =
       spec.acceleration_unit == AccelerationUnit::kStandardGravity ? 1.0 / kStandardGravityMps2 : 1.0;
-  const double rate_scale = spec.angular_rate_unit == AngularRateUnit::kDegreesPerSecond ? 180.0 / kPi : 1.0;
+  const double rate_scale = spec.angular_rate_unit == AngularRateUnit::kDegreesPerSecond ? 180.0 / std::numbers::pi : 1.0;
 
   ImuSensorRecording out;
   out.placement = spec.placement;

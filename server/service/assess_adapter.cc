@@ -22,6 +22,7 @@
 #include "server/service/core_error_status.h"
 #include "server/service/method.h"
 #include "server/service/validation.h"
+#include "server/service/cr_defaults.h"
 
 namespace balance::server {
 
@@ -34,8 +35,7 @@ using balance::v1::AssessBalanceResponse;
 namespace imu = balance::imu;
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr uint32_t kDefaultLags = 10;  // the paper's m = 10
-constexpr int kMaxSensors = 2;
+constexpr int kMaxImuSensors = 2;
 // Trials are derived, and their sway measured, on at most two threads: a
 // request's latency halves on two cores, and the server's concurrency
 // limit (one call per core) keeps busy servers from oversubscribing much.
@@ -58,7 +58,7 @@ void CheckImuShapes(const balance::v1::ImuRecording& r, const ServiceLimits& lim
   for (int i = 0; i < r.trials_size(); ++i) {
     const std::string trial = Index("imu.trials", i);
     const auto& sensors = r.trials(i).sensors();
-    if (sensors.size() > kMaxSensors) {
+    if (sensors.size() > kMaxImuSensors) {
       v->Add(Path(trial, "sensors"), "must hold one or two sensors");
       continue;
     }
@@ -110,7 +110,7 @@ void CheckCopShapes(const balance::v1::CopRecording& r, const ServiceLimits& lim
 
 Status Normalize(AssessBalanceRequest* r, const ServiceLimits& limits) {
   Violations v;
-  if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
+  if (r->max_lag() == 0) r->set_max_lag(kDefaultCrLags);
   if (r->estimator() == balance::v1::ESTIMATOR_UNSPECIFIED) {
     r->set_estimator(balance::v1::ESTIMATOR_CR);
   }

@@ -207,7 +207,7 @@ constexpr Name<balance::v1::StillWindow::Mode> kStillModes[] = {
     {"whole", balance::v1::StillWindow::MODE_WHOLE_TRIAL},
     {"given", balance::v1::StillWindow::MODE_GIVEN},
     {"detect", balance::v1::StillWindow::MODE_DETECT}};
-constexpr Name<balance::v1::Estimator> kEstimators[] = {
+constexpr Name<balance::v1::Estimator> kEstimatorNames[] = {
     {"cr", balance::v1::ESTIMATOR_CR},
     {"ml", balance::v1::ESTIMATOR_ML},
     {"gmm", balance::v1::ESTIMATOR_GMM}};
@@ -376,7 +376,7 @@ Status DecodeAssessCsv(std::string_view body, const QueryParams& params,
   }
   r->set_max_lag(static_cast<uint32_t>(lags));
   balance::v1::Estimator estimator = balance::v1::ESTIMATOR_UNSPECIFIED;  // CR
-  s = ParseEnum(params, "estimator", kEstimators, false, &estimator);
+  s = ParseEnum(params, "estimator", kEstimatorNames, false, &estimator);
   if (!s.ok()) return s;
   r->set_estimator(estimator);
   r->set_return_states(Param(params, "return_states").value_or("") == "true");

@@ -19,6 +19,7 @@
 #include "core/identification/mvar.h"
 #include "core/control/controller_gain.h"
 #include "core/control/dip_model.h"
+#include "server/service/cr_defaults.h"
 
 namespace balance::server {
 namespace {
@@ -26,7 +27,6 @@ namespace {
 using balance::v1::IdentifySystemRequest;
 using balance::v1::IdentifySystemResponse;
 
-constexpr uint32_t kDefaultLags = 10;  // the paper's m = 10
 constexpr uint32_t kMaxLags = 200;
 
 // The estimators Compute implements (GetCapabilities lists these).
@@ -64,7 +64,7 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
       if (r->auto_lag()) {
         if (r->max_lag() != 0) v.Add("max_lag", "must be 0 when auto_lag is true");
       } else {
-        if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
+        if (r->max_lag() == 0) r->set_max_lag(kDefaultCrLags);
       }
       break;
     case balance::v1::ESTIMATOR_CR_SINGLE_LAG:
@@ -79,14 +79,14 @@ Status Normalize(IdentifySystemRequest* r, const ServiceLimits& limits) {
       // max_lag = fixed order p; 0 (or auto_lag) = AIC over p in [1, max].
       if (r->max_lag() == 0) {
         r->set_auto_lag(true);
-        r->set_max_lag(kDefaultLags);
+        r->set_max_lag(kDefaultCrLags);
       }
       if (r->jackknife()) v.Add("jackknife", "not offered for ESTIMATOR_MVAR");
       break;
     case balance::v1::ESTIMATOR_ML:
     case balance::v1::ESTIMATOR_GMM:
       // max_lag: the lags of the CR start (ML) or the lag equations (GMM).
-      if (r->max_lag() == 0) r->set_max_lag(kDefaultLags);
+      if (r->max_lag() == 0) r->set_max_lag(kDefaultCrLags);
       if (r->auto_lag()) v.Add("auto_lag", "only applies to ESTIMATOR_CR");
       if (r->poincare_sections()) v.Add("poincare_sections", "uses ESTIMATOR_CR");
       break;

@@ -21,14 +21,14 @@
 #include "core/imu/synthetic_imu.h"
 #include "tests/e2e/both_transports_fixture.h"
 #include "tests/e2e/matrix_message.h"
+#include "core/common/angles.h"
 
 namespace balance::e2e {
 namespace {
 
 using balance::v1::AssessBalanceRequest;
 using balance::v1::AssessBalanceResponse;
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr char kRoute[] = "/v1:assessBalance";
+constexpr char kAssessRoute[] = "/v1:assessBalance";
 
 std::filesystem::path SharedData() { return BALANCE_ID_SHARED_DATA; }
 
@@ -49,7 +49,7 @@ imu::SyntheticSensorSpec Spec(imu::SensorPlacement placement, int segment, std::
   s.placement = placement;
   s.segment = segment;
   s.height_on_segment = 0.30;
-  s.mounting_pitch_rad = 15.0 * kDeg;     // the acceptance's mounting tilt
+  s.mounting_pitch_rad = 15.0 * kDegree;     // the acceptance's mounting tilt
   s.acceleration_noise_sd = 0.02;         // m/s^2
   s.angular_rate_noise_sd = 0.005;        // rad/s
   s.angular_rate_bias = Eigen::Vector3d::Constant(0.01);
@@ -105,7 +105,7 @@ class AssessE2e : public BothTransportsTest {};
 TEST_F(AssessE2e, TwoImusGiveJointAnglesAndGainsOfTheSimulatedPendulum) {
   const DipRecording& d = Dip();
   // gRPC and REST JSON give the same bytes (Both checks it).
-  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kRoute, d.request);
+  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kAssessRoute, d.request);
   ASSERT_EQ(out.model(), "double_inverted_pendulum");
   ASSERT_EQ(out.states().trials_size(), static_cast<int>(d.truth.size()));
   ASSERT_EQ(out.sway_size(), static_cast<int>(d.truth.size()));
@@ -122,8 +122,8 @@ TEST_F(AssessE2e, TwoImusGiveJointAnglesAndGainsOfTheSimulatedPendulum) {
         Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>(
             data.data(), data.size() / 4, 4);
     const Eigen::MatrixXd err = Centered(derived) - Centered(d.truth[i]);
-    EXPECT_LT(Rms(err.col(0)), 0.2 * kDeg) << "trial " << i << " q1";
-    EXPECT_LT(Rms(err.col(1)), 0.2 * kDeg) << "trial " << i << " q2";
+    EXPECT_LT(Rms(err.col(0)), 0.2 * kDegree) << "trial " << i << " q1";
+    EXPECT_LT(Rms(err.col(1)), 0.2 * kDegree) << "trial " << i << " q2";
     squared += err.colwise().squaredNorm().transpose();
     samples += err.rows();
   }
@@ -171,7 +171,7 @@ TEST_F(AssessE2e, ReadyStatesGiveTheSameIdentificationAsIdentifySystem) {
       for (int c = 0; c < 4; ++c) data->Add(d.truth[i](t, c));
     }
   }
-  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kRoute, r);
+  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kAssessRoute, r);
   balance::v1::IdentifySystemRequest id;
   *id.mutable_recording() = *rec;
   id.set_jackknife(true);
@@ -184,7 +184,7 @@ TEST_F(AssessE2e, ReadyStatesGiveTheSameIdentificationAsIdentifySystem) {
   EXPECT_EQ(out.identification().controller_gain().SerializeAsString(),
             expected.controller_gain().SerializeAsString());
   // Sway of the trunk tilt q1 + q2, in degrees: the RMS about the mean.
-  const Eigen::VectorXd trunk = (d.truth[0].col(0) + d.truth[0].col(1)) / kDeg;
+  const Eigen::VectorXd trunk = (d.truth[0].col(0) + d.truth[0].col(1)) / kDegree;
   const double rms = Rms(trunk.array() - trunk.mean());
   EXPECT_NEAR(out.sway(0).ap().rms_distance(), rms, 1e-9 * rms);
   EXPECT_EQ(out.sway(0).unit(), "deg");
@@ -208,7 +208,7 @@ TEST_F(AssessE2e, MaximumLikelihoodOnTheImuStatesIsNoWorseThanCr10) {
   ASSERT_TRUE(stub_->AssessBalance(&ctx, cr, &cr_out).ok());
   EXPECT_EQ(cr_out.estimator(), balance::v1::ESTIMATOR_CR);  // the default
   EXPECT_FALSE(cr_out.identification().has_iterative());
-  const AssessBalanceResponse ml_out = Both(&Stub::AssessBalance, kRoute, ml);
+  const AssessBalanceResponse ml_out = Both(&Stub::AssessBalance, kAssessRoute, ml);
   ASSERT_EQ(ml_out.estimator(), balance::v1::ESTIMATOR_ML);
   ASSERT_EQ(ml_out.identification().controller_gain().rows(), 2u);
   EXPECT_EQ(ml_out.identification().controller_gain_standard_error().data_size(), 8);
@@ -241,7 +241,7 @@ TEST_F(AssessE2e, MaximumLikelihoodOnTheImuStatesIsNoWorseThanCr10) {
   ASSERT_EQ(it.measurement_noise_sd_size(), 4);
   for (int c = 0; c < 2; ++c) {
     EXPECT_GE(it.measurement_noise_sd(c), 0.0) << c;
-    EXPECT_LT(it.measurement_noise_sd(c), 0.2 * kDeg) << c;
+    EXPECT_LT(it.measurement_noise_sd(c), 0.2 * kDegree) << c;
   }
 
   // ML fits the sensor noise that CR(10) only sidesteps through its lags,
@@ -287,7 +287,7 @@ TEST_F(AssessE2e, ForcePlateCopUploadedAsCsvGivesTheClassicalSwayMeasures) {
   const auto file = SharedData() / "bds_santos2016" / "BDS00073.txt";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file;
   auto res = rest_->Post(
-      std::string(kRoute) + "?source=cop&ap=COPx[cm]&ml=COPy[cm]&unit=cm&sample_period_s=0.01",
+      std::string(kAssessRoute) + "?source=cop&ap=COPx[cm]&ml=COPy[cm]&unit=cm&sample_period_s=0.01",
       FileText(file), "text/tab-separated-values");
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body.substr(0, 400);
@@ -332,7 +332,7 @@ TEST_F(AssessE2e, XsensStandingSegmentsIngestWithSwayWellUnderOneDegree) {
     for (int line = 0; line < 2 + gait_start - 100; ++line) pos = text.find('\n', pos) + 1;
     const std::string standing = text.substr(0, pos);
     // The Xsens preamble ("Acquisition frequency: 100 Hz") gives the period.
-    auto res = rest_->Post(std::string(kRoute) +
+    auto res = rest_->Post(std::string(kAssessRoute) +
                                "?acc=Acc_X,Acc_Y,Acc_Z&gyr=Gyr_X,Gyr_Y,Gyr_Z&acc_unit=m/s%5E2"
                                "&gyr_unit=rad/s&placement=lower_back",
                            standing, "text/tab-separated-values");
@@ -370,42 +370,42 @@ TEST_F(AssessE2e, BadRecordingsNameTheFieldOnBothTransports) {
   {
     AssessBalanceRequest r = SmallImu();
     r.mutable_imu()->mutable_trials(0)->mutable_sensors(0)->clear_acceleration_unit();
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "imu.trials[0].sensors[0].acceleration_unit");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "imu.trials[0].sensors[0].acceleration_unit");
   }
   {
     AssessBalanceRequest r = SmallImu();
     auto* s = r.mutable_imu()->mutable_trials(0)->mutable_sensors(0);
     for (int t = 0; t < 600; ++t) s->add_timestamps_s(t == 300 ? 0.0 : 0.01 * t);
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "imu.trials[0].sensors[0].timestamps_s");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "imu.trials[0].sensors[0].timestamps_s");
   }
   {
     AssessBalanceRequest r = SmallImu();
     r.mutable_imu()->mutable_trials(0)->mutable_sensors(0)->mutable_angular_rate()->RemoveLast();
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "imu.trials[0].sensors[0].angular_rate");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "imu.trials[0].sensors[0].angular_rate");
   }
   {
     AssessBalanceRequest r = SmallImu();
     auto* s = r.mutable_imu()->mutable_trials(0)->mutable_sensors(0);
     s->mutable_acceleration()->Truncate(3);
     s->mutable_angular_rate()->Truncate(3);
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "imu.trials[0].sensors[0].acceleration");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "imu.trials[0].sensors[0].acceleration");
   }
   {
     AssessBalanceRequest r;
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "source");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "source");
   }
   {
     AssessBalanceRequest r;
     r.mutable_cop()->set_sample_period_s(0.01);
     r.mutable_cop()->add_trials()->add_ap(1.0);
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "cop.unit");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "cop.unit");
   }
 }
 
 TEST_F(AssessE2e, CsvUploadErrorsNameTheColumnAndLine) {
   const std::string csv =
       "time,ax,ay,az,gx,gy,gz\n0,9.8,0,0,0,0,0\n0.01,9.8,0,0,0,zz,0\n";
-  const std::string base = std::string(kRoute) + "?sample_period_s=0.01&placement=trunk";
+  const std::string base = std::string(kAssessRoute) + "?sample_period_s=0.01&placement=trunk";
   struct Probe {
     std::string query, field, text;
   };
@@ -429,7 +429,7 @@ TEST_F(AssessE2e, CsvUploadErrorsNameTheColumnAndLine) {
 TEST_F(AssessE2e, GmmFillsHansensJAndAnUnofferedEstimatorNamesTheField) {
   AssessBalanceRequest r = SmallImu();
   r.set_estimator(balance::v1::ESTIMATOR_GMM);
-  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kRoute, r);
+  const AssessBalanceResponse out = Both(&Stub::AssessBalance, kAssessRoute, r);
   EXPECT_EQ(out.estimator(), balance::v1::ESTIMATOR_GMM);
   EXPECT_GT(out.identification().iterative().j_statistic(), 0.0);
   EXPECT_EQ(out.identification().closed_loop().rows(), 4u);
@@ -437,7 +437,7 @@ TEST_F(AssessE2e, GmmFillsHansensJAndAnUnofferedEstimatorNamesTheField) {
                                    static_cast<balance::v1::Estimator>(99)}) {
     SCOPED_TRACE(static_cast<int>(e));
     r.set_estimator(e);
-    ExpectFieldError(&Stub::AssessBalance, kRoute, r, "estimator");
+    ExpectFieldError(&Stub::AssessBalance, kAssessRoute, r, "estimator");
   }
 }
 
@@ -449,7 +449,7 @@ TEST_F(AssessE2e, CsvEstimatorParameterChoosesTheEstimatorOrNamesItself) {
            std::to_string(0.001 * rng.Next()) + "," + std::to_string(0.001 * rng.Next()) + "," +
            std::to_string(0.001 * rng.Next()) + "\n";
   }
-  const std::string base = std::string(kRoute) +
+  const std::string base = std::string(kAssessRoute) +
                            "?sample_period_s=0.01&placement=trunk&acc=ax,ay,az&gyr=gx,gy,gz"
                            "&acc_unit=m/s2&gyr_unit=rad/s&up_axis=%2Bz&anterior_axis=%2Bx";
   auto res = rest_->Post(base + "&estimator=gmm", csv, "text/csv");

@@ -21,7 +21,7 @@ namespace {
 
 using balance::v1::IdentifySystemRequest;
 using balance::v1::IdentifySystemResponse;
-constexpr char kRoute[] = "/v1:identifySystem";
+constexpr char kIdentifyRoute[] = "/v1:identifySystem";
 
 struct NoisyDip {
   control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
@@ -70,7 +70,7 @@ TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLa
   const NoisyDip& d = Dip();
   IdentifySystemRequest ml = d.request;
   ml.set_estimator(balance::v1::ESTIMATOR_ML);
-  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kRoute, ml);
+  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kIdentifyRoute, ml);
 
   // The same estimate as the core called directly with the service's
   // options (structured model because a plant is given, CR(10) start).
@@ -124,7 +124,7 @@ TEST_F(IterativeE2e, GmmIsTheCoresEstimate) {
   IdentifySystemRequest gmm = d.request;
   gmm.set_estimator(balance::v1::ESTIMATOR_GMM);
   gmm.set_jackknife(true);
-  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kRoute, gmm);
+  const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kIdentifyRoute, gmm);
   identification::GmmOptions o;
   const identification::GmmEstimate direct = identification::EstimateGmm(d.data, o);
   EXPECT_EQ((ToEigen(out.closed_loop()) - direct.A).cwiseAbs().maxCoeff(), 0.0);
@@ -137,13 +137,13 @@ TEST_F(IterativeE2e, OptionsTheIterativeEstimatorsDoNotTakeNameTheirField) {
   IdentifySystemRequest r = Dip().request;
   r.set_estimator(balance::v1::ESTIMATOR_ML);
   r.set_auto_lag(true);
-  ExpectFieldError(&Stub::IdentifySystem, kRoute, r, "auto_lag");
+  ExpectFieldError(&Stub::IdentifySystem, kIdentifyRoute, r, "auto_lag");
   r.set_auto_lag(false);
   auto* h = r.mutable_measurement_matrix();
   h->set_rows(4);
   h->set_cols(4);
   for (int i = 0; i < 16; ++i) h->add_data(i % 5 == 0 ? 2.0 : 0.0);
-  ExpectFieldError(&Stub::IdentifySystem, kRoute, r, "measurement_matrix");
+  ExpectFieldError(&Stub::IdentifySystem, kIdentifyRoute, r, "measurement_matrix");
 }
 
 TEST_F(IterativeE2e, CapabilitiesListTheNewEstimators) {

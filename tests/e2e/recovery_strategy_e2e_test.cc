@@ -14,12 +14,12 @@
 #include "tests/e2e/both_transports_fixture.h"
 #include "tests/e2e/strategy_requests.h"
 #include "tests/e2e/test_server.h"
+#include "core/common/angles.h"
 
 namespace balance::e2e {
 namespace {
 
 using Stub = balance::v1::BalanceService::Stub;
-constexpr double kDegree = M_PI / 180.0;
 
 class RecoveryStrategyE2e : public BothTransportsTest {};
 

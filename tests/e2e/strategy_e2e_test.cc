@@ -22,13 +22,13 @@
 #include "tests/e2e/strategy_requests.h"
 #include "tests/e2e/test_server.h"
 #include "tests/strategy/three_link_body.h"
+#include "core/common/angles.h"
 
 namespace balance::e2e {
 namespace {
 
 using Stub = balance::v1::BalanceService::Stub;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-constexpr double kDegree = M_PI / 180.0;
 constexpr const char* kAnalyze = "/v1:analyzeStrategies";
 constexpr const char* kFit = "/v1:fitStrategyObjectives";
 

@@ -18,11 +18,11 @@
 #include "core/identification/estimators.h"
 #include "core/imu/sway_states.h"
 #include "core/imu/synthetic_imu.h"
+#include "core/common/angles.h"
 
 namespace balance::imu {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Scenario {
   control::LeePaperCase paper = control::MakeLeePaperCase(1, 0.01);
@@ -38,7 +38,7 @@ SyntheticSensorSpec Spec(SensorPlacement placement, int segment, double height, 
   s.segment = segment;
   s.height_on_segment = height;
   s.anterior_offset = segment == 0 ? 0.05 : -0.12;  // front of the shin, on the back
-  s.mounting_pitch_rad = 15.0 * kDeg;
+  s.mounting_pitch_rad = 15.0 * kDegree;
   s.acceleration_noise_sd = 0.02;
   s.angular_rate_noise_sd = 0.005;
   s.angular_rate_bias = Eigen::Vector3d::Constant(0.01);
@@ -102,12 +102,12 @@ TEST(DipEndToEnd, RecoversJointAnglesWithinTwoTenthsOfADegree) {
     const Eigen::MatrixXd err = Centered(s.derived.trials[i].states) - Centered(s.truth[i]);
     // The brief's acceptance: 0.2 deg RMS per joint angle (Lee et al. 2021
     // note IMU errors of 0.2-0.3 deg against ~0.1 deg of quiet sway).
-    EXPECT_LT(Rms(err.col(0)), 0.2 * kDeg) << "trial " << i << " q1";
-    EXPECT_LT(Rms(err.col(1)), 0.2 * kDeg) << "trial " << i << " q2";
+    EXPECT_LT(Rms(err.col(0)), 0.2 * kDegree) << "trial " << i << " q1";
+    EXPECT_LT(Rms(err.col(1)), 0.2 * kDegree) << "trial " << i << " q2";
     std::printf("trial %zu: q1 err %.4f deg (sway SD %.4f), q2 err %.4f deg (SD %.4f), "
                 "rate err %.5f %.5f rad/s\n",
-                i, Rms(err.col(0)) / kDeg, Rms(Centered(s.truth[i]).col(0)) / kDeg,
-                Rms(err.col(1)) / kDeg, Rms(Centered(s.truth[i]).col(1)) / kDeg, Rms(err.col(2)),
+                i, Rms(err.col(0)) / kDegree, Rms(Centered(s.truth[i]).col(0)) / kDegree,
+                Rms(err.col(1)) / kDegree, Rms(Centered(s.truth[i]).col(1)) / kDegree, Rms(err.col(2)),
                 Rms(err.col(3)));
   }
 }
@@ -130,10 +130,10 @@ TEST(DipEndToEnd, CalibrationFindsMountingTiltAndGyroBias) {
     const double w1 = s.truth[i].col(2).squaredNorm() / s.truth[i].rows();
     const double w2 = (s.truth[i].col(2) + s.truth[i].col(3)).squaredNorm() / s.truth[i].rows();
     const double g = 9.81;
-    EXPECT_NEAR(trial.calibration[0].mounting_tilt_rad, 15.0 * kDeg + phi1,
-                0.01 * kDeg + w1 * std::abs(s.shank.anterior_offset) / g);
-    EXPECT_NEAR(trial.calibration[1].mounting_tilt_rad, 15.0 * kDeg + phi2,
-                0.01 * kDeg + w2 * std::abs(s.trunk.anterior_offset) / g);
+    EXPECT_NEAR(trial.calibration[0].mounting_tilt_rad, 15.0 * kDegree + phi1,
+                0.01 * kDegree + w1 * std::abs(s.shank.anterior_offset) / g);
+    EXPECT_NEAR(trial.calibration[1].mounting_tilt_rad, 15.0 * kDegree + phi2,
+                0.01 * kDegree + w2 * std::abs(s.trunk.anterior_offset) / g);
     for (const SensorCalibration& cal : trial.calibration) {
       // Bias 0.01 rad/s per axis. Errors: gyro noise 0.005 / sqrt(9000) =
       // 5e-5 rad/s per axis, and the drift-corrected (slope) part for the

@@ -2,24 +2,24 @@
 // the AP and ML planes. Trajectories are sums of sinusoids written in the
 // test (angles and their analytic rates).
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"
 #include "core/imu/sway_states.h"
 #include "core/imu/synthetic_imu.h"
+#include "core/common/angles.h"
 
 namespace balance::imu {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // [theta_AP, theta_ML, rate_AP, rate_ML]: quiet-standing-sized sway (~0.5 deg).
 Eigen::MatrixXd Sway(int n, double dt) {
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 4);
   const double scale = 1.0;
-  const double w1 = 2 * kPi * 0.3, w2 = 2 * kPi * 0.9, w3 = 2 * kPi * 0.2, w4 = 2 * kPi * 1.3;
+  const double w1 = 2 * std::numbers::pi * 0.3, w2 = 2 * std::numbers::pi * 0.9, w3 = 2 * std::numbers::pi * 0.2, w4 = 2 * std::numbers::pi * 1.3;
   for (int k = 0; k < n; ++k) {
     const double t = k * dt;
     x(k, 0) = scale * (0.008 * std::sin(w1 * t) + 0.004 * std::sin(w2 * t + 1.0));
@@ -34,7 +34,7 @@ Eigen::MatrixXd Sway(int n, double dt) {
 // (theta = A (1 - cos w t)), so the rate has no jump at the start.
 Eigen::MatrixXd StillThenMoving(int n, double dt, double still_s) {
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 4);
-  const double w_ap = 2 * kPi * 0.7, w_ml = 2 * kPi * 0.4;
+  const double w_ap = 2 * std::numbers::pi * 0.7, w_ml = 2 * std::numbers::pi * 0.4;
   for (int k = 0; k < n; ++k) {
     const double t = k * dt - still_s;
     if (t < 0) continue;
@@ -51,8 +51,8 @@ SyntheticSensorSpec LowerBack() {
   s.placement = SensorPlacement::kLowerBack;
   s.height_on_segment = 1.0;
   s.anterior_offset = -0.1;
-  s.mounting_pitch_rad = 18.0 * kDeg;
-  s.mounting_roll_rad = 4.0 * kDeg;
+  s.mounting_pitch_rad = 18.0 * kDegree;
+  s.mounting_roll_rad = 4.0 * kDegree;
   s.acceleration_noise_sd = 0.02;
   s.angular_rate_noise_sd = 0.005;
   s.angular_rate_bias = Eigen::Vector3d(0.01, -0.005, 0.008);
@@ -84,8 +84,8 @@ TEST(SinglePendulum, RecoversApAndMlSway) {
   // (accelerometer, zero-phase halves the variance) ~ 1e-4 rad and gyro
   // sigma_w sqrt(dt tau / 4) ~ 2.5e-4 rad; 0.05 deg = 8.7e-4 rad leaves room
   // for the small-angle coupling of the two planes (theta_AP theta_ML ~ 1e-4).
-  EXPECT_LT(CenteredRms(x.col(0), truth.col(0)), 0.05 * kDeg);
-  EXPECT_LT(CenteredRms(x.col(1), truth.col(1)), 0.05 * kDeg);
+  EXPECT_LT(CenteredRms(x.col(0), truth.col(0)), 0.05 * kDegree);
+  EXPECT_LT(CenteredRms(x.col(1), truth.col(1)), 0.05 * kDegree);
   // Rates: bias-corrected gyro, error = its white noise 0.005 rad/s (+ the
   // bias-estimate error ~ 0.005 / sqrt(6000)); 10 % margin on the SD.
   EXPECT_LT(CenteredRms(x.col(2), truth.col(2)), 1.1 * 0.005);
@@ -94,7 +94,7 @@ TEST(SinglePendulum, RecoversApAndMlSway) {
   // (the angle Ry(18) Rx(4) turns z by), plus the mean posture over the
   // trial (zero for these sinusoids up to 1e-4 rad).
   EXPECT_NEAR(r.trials[0].calibration[0].mounting_tilt_rad,
-              std::acos(std::cos(18.0 * kDeg) * std::cos(4.0 * kDeg)), 0.02 * kDeg);
+              std::acos(std::cos(18.0 * kDegree) * std::cos(4.0 * kDegree)), 0.02 * kDegree);
 }
 
 TEST(SinglePendulum, UnitsInGAndDegreesPerSecondGiveTheSameStates) {
@@ -129,8 +129,8 @@ TEST(SinglePendulum, GivenAndDetectedStillWindowsBeforeLargeMotion) {
   EXPECT_EQ(a.trials[0].calibration[0].still_length, 200);
   // Truly still window: the removed tilt is the mounting alone. Error:
   // accelerometer noise 0.02 / 9.81 / sqrt(200) = 1.4e-4 rad = 0.008 deg.
-  const double mount = std::acos(std::cos(18.0 * kDeg) * std::cos(4.0 * kDeg));
-  EXPECT_NEAR(a.trials[0].calibration[0].mounting_tilt_rad, mount, 0.04 * kDeg);
+  const double mount = std::acos(std::cos(18.0 * kDegree) * std::cos(4.0 * kDegree));
+  EXPECT_NEAR(a.trials[0].calibration[0].mounting_tilt_rad, mount, 0.04 * kDegree);
   // Absolute angles (the reference posture is upright here). The small-
   // angle rate map (rate_AP = w_y, exact only at theta_ML = 0) and the
   // projected-angle definitions differ from the Euler angles of the
@@ -138,7 +138,7 @@ TEST(SinglePendulum, GivenAndDetectedStillWindowsBeforeLargeMotion) {
   // 0.3 deg RMS bounds it.
   for (int c = 0; c < 2; ++c) {
     const Eigen::VectorXd err = a.trials[0].states.col(c) - truth.col(c);
-    EXPECT_LT(std::sqrt(err.squaredNorm() / err.size()), 0.3 * kDeg) << "column " << c;
+    EXPECT_LT(std::sqrt(err.squaredNorm() / err.size()), 0.3 * kDegree) << "column " << c;
   }
 
   ImuOptions detect;
@@ -147,7 +147,7 @@ TEST(SinglePendulum, GivenAndDetectedStillWindowsBeforeLargeMotion) {
   const SwayStatesResult b = DeriveSwayStates(rec, detect);
   const SensorCalibration& cal = b.trials[0].calibration[0];
   EXPECT_LE(cal.still_start + cal.still_length, 300);  // inside the still 3 s
-  EXPECT_NEAR(cal.mounting_tilt_rad, mount, 0.04 * kDeg);
+  EXPECT_NEAR(cal.mounting_tilt_rad, mount, 0.04 * kDegree);
   // Bias: the mean of 200 noisy samples, SE 0.005 / sqrt(200) = 3.5e-4.
   EXPECT_NEAR(cal.gyro_bias(0), 0.01, 1.5e-3);
   EXPECT_NEAR(cal.gyro_bias(1), -0.005, 1.5e-3);
@@ -166,7 +166,7 @@ TEST(SinglePendulum, JitteredTimestampsAreUsedAndReturned) {
   // The samples were made on a uniform grid, so the jittered steps mis-scale
   // the gyro integration by up to 40 % per step; the accelerometer still
   // anchors the angle (0.1 deg, twice the uniform-time bound).
-  EXPECT_LT(CenteredRms(r.trials[0].states.col(0), truth.col(0)), 0.1 * kDeg);
+  EXPECT_LT(CenteredRms(r.trials[0].states.col(0), truth.col(0)), 0.1 * kDegree);
 }
 
 }  // namespace

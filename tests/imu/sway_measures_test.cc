@@ -5,6 +5,7 @@
 // test is skipped when the shared files are absent).
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <complex>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +23,6 @@
 namespace balance::imu {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------- reference
 
@@ -35,7 +35,7 @@ struct Reference {
 std::vector<double> DirectWelch(const std::vector<double>& x, int L, double dt) {
   std::vector<double> psd(L / 2 + 1, 0.0);
   double wsum = 0.0;
-  for (int k = 0; k < L; ++k) wsum += std::pow(std::sin(kPi * k / L), 4);
+  for (int k = 0; k < L; ++k) wsum += std::pow(std::sin(std::numbers::pi * k / L), 4);
   int segments = 0;
   for (std::size_t s = 0; s + L <= x.size(); s += L / 2) {
     double mean = 0.0;
@@ -43,8 +43,8 @@ std::vector<double> DirectWelch(const std::vector<double>& x, int L, double dt) 
     for (int f = 0; f <= L / 2; ++f) {
       std::complex<double> acc = 0.0;
       for (int k = 0; k < L; ++k) {
-        const double w = std::pow(std::sin(kPi * k / L), 2);
-        acc += (x[s + k] - mean) * w * std::polar(1.0, -2.0 * kPi * f * k / L);
+        const double w = std::pow(std::sin(std::numbers::pi * k / L), 2);
+        acc += (x[s + k] - mean) * w * std::polar(1.0, -2.0 * std::numbers::pi * f * k / L);
       }
       psd[f] += std::norm(acc) * ((f == 0 || 2 * f == L) ? 1.0 : 2.0);
     }
@@ -118,7 +118,7 @@ Reference Compute(const Eigen::MatrixXd& raw, double dt, int L, double lo = 0.15
   for (int k = 0; k < n; ++k) saa += ap[k] * ap[k] / n, smm += ml[k] * ml[k] / n, sam += ap[k] * ml[k] / n;
   const double nu = n - 2.0;
   const double f = nu / 2.0 * (std::pow(0.05, -2.0 / nu) - 1.0);
-  r.area = 2 * kPi * f * std::sqrt(saa * smm - sam * sam);
+  r.area = 2 * std::numbers::pi * f * std::sqrt(saa * smm - sam * sam);
   return r;
 }
 
@@ -146,16 +146,16 @@ TEST(SwayMeasures, SinusoidClosedForms) {
   const double A = 0.7, dt = 0.01;
   const int n = 1000;
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 2);
-  for (int k = 0; k < n; ++k) x(k, 0) = A * std::sin(2 * kPi * k * dt);
+  for (int k = 0; k < n; ++k) x(k, 0) = A * std::sin(2 * std::numbers::pi * k * dt);
   SwayMeasureOptions o;
   o.psd_segment_samples = 500;  // 1 Hz on a bin (df = 0.2 Hz)
   const SwayMeasures m = ComputeSwayMeasures(x, dt, o);
   EXPECT_NEAR(m.ap.rms_distance, A / std::sqrt(2.0), 1e-12);
   // mean |sin| over 100 samples/period = (2/100) sum_{k<50} sin(k pi/50) = cot(pi/100)/50.
-  EXPECT_NEAR(m.ap.mean_distance, A / (50.0 * std::tan(kPi / 100.0)), 1e-12);
+  EXPECT_NEAR(m.ap.mean_distance, A / (50.0 * std::tan(std::numbers::pi / 100.0)), 1e-12);
   EXPECT_NEAR(m.ap.range, 2 * A, 1e-12);  // peaks at samples 25, 75
   // 4A per period over 10 periods, minus the missing last step 999 -> 1000.
-  EXPECT_NEAR(m.ap.path_length, 40 * A - A * std::sin(2 * kPi * dt), 1e-12);
+  EXPECT_NEAR(m.ap.path_length, 40 * A - A * std::sin(2 * std::numbers::pi * dt), 1e-12);
   EXPECT_NEAR(m.ap.mean_velocity, m.ap.path_length / (999 * dt), 1e-12);
   EXPECT_NEAR(m.resultant.range, 2 * A, 1e-12);
   EXPECT_NEAR(m.resultant.path_length, m.ap.path_length, 1e-12);
@@ -172,16 +172,16 @@ TEST(SwayMeasures, CircleClosedForms) {
   const int n = 1000;
   Eigen::MatrixXd x(n, 2);
   for (int k = 0; k < n; ++k) {
-    x(k, 0) = A * std::cos(2 * kPi * k * dt);
-    x(k, 1) = A * std::sin(2 * kPi * k * dt);
+    x(k, 0) = A * std::cos(2 * std::numbers::pi * k * dt);
+    x(k, 1) = A * std::sin(2 * std::numbers::pi * k * dt);
   }
   const SwayMeasures m = ComputeSwayMeasures(x, dt);
   EXPECT_NEAR(m.resultant.mean_distance, A, 1e-12);
   EXPECT_NEAR(m.resultant.rms_distance, A, 1e-12);
   EXPECT_NEAR(m.resultant.range, 2 * A, 1e-12);  // opposite points are sampled
-  EXPECT_NEAR(m.resultant.path_length, 999 * 2 * A * std::sin(kPi * dt), 1e-10);  // chords
+  EXPECT_NEAR(m.resultant.path_length, 999 * 2 * A * std::sin(std::numbers::pi * dt), 1e-10);  // chords
   // s_AP^2 = s_ML^2 = A^2 / 2, no covariance: area = 2 pi F A^2 / 2.
-  EXPECT_NEAR(m.confidence_ellipse_area, kPi * FQuantileTwoDof(0.95, n - 2.0) * A * A, 1e-10);
+  EXPECT_NEAR(m.confidence_ellipse_area, std::numbers::pi * FQuantileTwoDof(0.95, n - 2.0) * A * A, 1e-10);
 }
 
 TEST(SwayMeasures, FQuantileMatchesPublishedTables) {
@@ -208,7 +208,7 @@ TEST(SwayMeasures, GaussianEllipseAreaAndCoverage) {
   Eigen::MatrixXd x(n, 2);
   for (int k = 0; k < n; ++k) x.row(k) = (L * Eigen::Vector2d(normal(rng), normal(rng))).transpose();
   const SwayMeasures m = ComputeSwayMeasures(x, 0.01);
-  const double truth = 2 * kPi * FQuantileTwoDof(0.95, n - 2.0) * std::sqrt(sigma.determinant());
+  const double truth = 2 * std::numbers::pi * FQuantileTwoDof(0.95, n - 2.0) * std::sqrt(sigma.determinant());
   EXPECT_NEAR(m.confidence_ellipse_area, truth, 0.015 * truth);
   const Eigen::RowVector2d mean = x.colwise().mean();
   const Eigen::MatrixXd c = x.rowwise() - mean;
@@ -221,7 +221,7 @@ TEST(SwayMeasures, GaussianEllipseAreaAndCoverage) {
   }
   EXPECT_NEAR(static_cast<double>(inside) / n, 0.95, 0.003);
   // Gaussian |AP|: E|X| = sigma sqrt(2/pi); RMS = sigma (SE ~ 0.2 %).
-  EXPECT_NEAR(m.ap.mean_distance, 2.0 * std::sqrt(2.0 / kPi), 0.01 * 2.0);
+  EXPECT_NEAR(m.ap.mean_distance, 2.0 * std::sqrt(2.0 / std::numbers::pi), 0.01 * 2.0);
   EXPECT_NEAR(m.ap.rms_distance, 2.0, 0.01 * 2.0);
 }
 
@@ -259,13 +259,13 @@ TEST(SwayMeasures, LinearDetrendRemovesARamp) {
   const int n = 1000;
   Eigen::MatrixXd x(n, 2);
   for (int k = 0; k < n; ++k) {
-    x(k, 0) = 5.0 + 0.02 * k + std::sin(2 * kPi * k * 0.01);
+    x(k, 0) = 5.0 + 0.02 * k + std::sin(2 * std::numbers::pi * k * 0.01);
     x(k, 1) = -0.01 * k;
   }
   SwayMeasureOptions o;
   o.detrend = SwayDetrend::kLinear;
   const SwayMeasures m = ComputeSwayMeasures(x, 0.01, o);
-  const double wT = 2 * kPi * 10.0;
+  const double wT = 2 * std::numbers::pi * 10.0;
   EXPECT_NEAR(m.ap.rms_distance, std::sqrt(0.5 - 12.0 / (wT * wT)), 1e-4);
   EXPECT_NEAR(m.ml.rms_distance, 0.0, 1e-10);
 }

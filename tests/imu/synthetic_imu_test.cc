@@ -3,17 +3,17 @@
 // central second difference at a fine step, gravity added, and the
 // rotation into the sensor frame built from explicit matrices.
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"
 #include "core/imu/synthetic_imu.h"
+#include "core/common/angles.h"
 
 namespace balance::imu {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Rotation about the world/segment left (y) axis: z turns toward +x.
 Eigen::Matrix3d RotY(double a) {
@@ -65,14 +65,14 @@ TEST(SynthesizeImu, DipSensorsMatchSecondDifferencesOfPosition) {
     spec.anterior_offset = link == 0 ? 0.04 : -0.1;
     spec.link1_length = 0.857;
     spec.axes = {SensorAxis::kPlusX, SensorAxis::kMinusZ};
-    spec.mounting_pitch_rad = 12.0 * kDeg;
-    spec.mounting_roll_rad = -4.0 * kDeg;
+    spec.mounting_pitch_rad = 12.0 * kDegree;
+    spec.mounting_roll_rad = -4.0 * kDegree;
     const ImuSensorRecording rec = SynthesizeImu(states, dt, PendulumKind::kDouble, spec);
     // Rows: the segment axes in sensor coordinates. anterior = -Z, up = X,
     // left = up x anterior = X x (-Z) = +Y.
     Eigen::Matrix3d nominal;
     nominal << 0, 0, -1, 0, 1, 0, 1, 0, 0;
-    const Eigen::Matrix3d sensor_to_segment = RotY(12.0 * kDeg) * RotX(-4.0 * kDeg) * nominal;
+    const Eigen::Matrix3d sensor_to_segment = RotY(12.0 * kDegree) * RotX(-4.0 * kDegree) * nominal;
     for (int k : {3000, 10000, 17000}) {
       const double t = k * dt, h = 1e-3;
       const Eigen::Vector3d acc =
@@ -97,14 +97,14 @@ TEST(SynthesizeImu, DipSensorsMatchSecondDifferencesOfPosition) {
 TEST(SynthesizeImu, UprightAtRestMeasuresOneGAlongTheTiltedUpAxis) {
   const Eigen::MatrixXd states = Eigen::MatrixXd::Zero(10, 2);
   SyntheticSensorSpec spec;
-  spec.mounting_pitch_rad = 15.0 * kDeg;
+  spec.mounting_pitch_rad = 15.0 * kDegree;
   spec.gravity = 9.81;
   const ImuSensorRecording rec = SynthesizeImu(states, 0.01, PendulumKind::kSingle, spec);
   const Eigen::Vector3d f = rec.acceleration.row(4).transpose();
   EXPECT_NEAR(f.norm(), 9.81, 1e-12);
   // Sensor X (nominal up) is 15 deg off the vertical: f_X = g cos 15 deg.
-  EXPECT_NEAR(f(0), 9.81 * std::cos(15.0 * kDeg), 1e-12);
-  EXPECT_NEAR(std::abs(f(2)), 9.81 * std::sin(15.0 * kDeg), 1e-12);
+  EXPECT_NEAR(f(0), 9.81 * std::cos(15.0 * kDegree), 1e-12);
+  EXPECT_NEAR(std::abs(f(2)), 9.81 * std::sin(15.0 * kDegree), 1e-12);
   EXPECT_NEAR(f(1), 0.0, 1e-12);
   EXPECT_LT(rec.angular_rate.norm(), 1e-15);
 }
@@ -113,13 +113,13 @@ TEST(SynthesizeImu, SinglePendulumLeaningLeftShowsGravityOnTheRightSideAxis) {
   // Static lean of 3 deg to the left (theta_ML > 0): in segment coordinates
   // gravity's reaction is g [0, -sin 3 deg, cos 3 deg] (docs/imu.md).
   Eigen::MatrixXd states = Eigen::MatrixXd::Zero(5, 4);
-  states.col(1).setConstant(3.0 * kDeg);
+  states.col(1).setConstant(3.0 * kDegree);
   SyntheticSensorSpec spec;
   spec.axes = {SensorAxis::kPlusZ, SensorAxis::kPlusX};  // sensor = segment frame
   const ImuSensorRecording rec = SynthesizeImu(states, 0.01, PendulumKind::kSingle, spec);
   EXPECT_NEAR(rec.acceleration(2, 0), 0.0, 1e-12);
-  EXPECT_NEAR(rec.acceleration(2, 1), -9.81 * std::sin(3.0 * kDeg), 1e-12);
-  EXPECT_NEAR(rec.acceleration(2, 2), 9.81 * std::cos(3.0 * kDeg), 1e-12);
+  EXPECT_NEAR(rec.acceleration(2, 1), -9.81 * std::sin(3.0 * kDegree), 1e-12);
+  EXPECT_NEAR(rec.acceleration(2, 2), 9.81 * std::cos(3.0 * kDegree), 1e-12);
 }
 
 TEST(SynthesizeImu, NoiseBiasAndUnitsAreAsSpecified) {
@@ -149,7 +149,7 @@ TEST(SynthesizeImu, NoiseBiasAndUnitsAreAsSpecified) {
   spec.angular_rate_unit = AngularRateUnit::kDegreesPerSecond;
   const ImuSensorRecording other = SynthesizeImu(states, 0.01, PendulumKind::kSingle, spec);
   EXPECT_LT((other.acceleration * 9.80665 - si.acceleration).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((other.angular_rate * (kPi / 180.0) - si.angular_rate).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((other.angular_rate * (std::numbers::pi / 180.0) - si.angular_rate).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_EQ(other.acceleration_unit, AccelerationUnit::kStandardGravity);
 }
 

@@ -15,11 +15,11 @@
 
 #include "core/imu/sway_measures.h"
 #include "core/imu/sway_states.h"
+#include "core/common/angles.h"
 
 namespace balance::imu {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::filesystem::path Dir() {
   return std::filesystem::path(BALANCE_ID_SHARED_DATA) / "imu_xsens_l5_standing";
@@ -89,25 +89,25 @@ TEST(XsensStanding, StandingSegmentsGiveSmallSway) {
     const Eigen::MatrixXd& x = r.trials[0].states;
     // Quiet standing: whole-body sway SD is a few tenths of a degree; the
     // brief's acceptance is "well under 1 deg" -> 0.5 deg.
-    EXPECT_LT(Sd(x.col(0)), 0.5 * kDeg) << trial;
-    EXPECT_LT(Sd(x.col(1)), 0.5 * kDeg) << trial;
+    EXPECT_LT(Sd(x.col(0)), 0.5 * kDegree) << trial;
+    EXPECT_LT(Sd(x.col(1)), 0.5 * kDegree) << trial;
     // The removed tilt is the angle between sensor X (nominal up) and the
     // mean specific force: acos(mean a_X / |mean a|). (The data set's README
     // quotes 10-22 deg; trial 8-5 is in fact ~6.6 deg: mean Acc_Z ~0.9 m/s^2.)
     const Eigen::Vector3d mean_acc = rec.trials[0].sensors[0].acceleration.colwise().mean();
     EXPECT_NEAR(cal.mounting_tilt_rad, std::acos(mean_acc(0) / mean_acc.norm()), 1e-9) << trial;
-    EXPECT_GT(cal.mounting_tilt_rad, 5.0 * kDeg) << trial;
-    EXPECT_LT(cal.mounting_tilt_rad, 24.0 * kDeg) << trial;
+    EXPECT_GT(cal.mounting_tilt_rad, 5.0 * kDegree) << trial;
+    EXPECT_LT(cal.mounting_tilt_rad, 24.0 * kDegree) << trial;
     // Only the magnetometer warning: no saturation, the window is still.
     ASSERT_EQ(r.warnings.size(), 1u) << trial;
     EXPECT_EQ(r.warnings[0].code, ImuWarningCode::kMagnetometerIgnored);
     // Sway measures of the tilt in degrees run on the same output.
-    const SwayMeasures m = ComputeSwayMeasures(x.leftCols(2) / kDeg, 0.01);
-    EXPECT_NEAR(m.ap.rms_distance, Sd(x.col(0)) / kDeg, 1e-9);
+    const SwayMeasures m = ComputeSwayMeasures(x.leftCols(2) / kDegree, 0.01);
+    EXPECT_NEAR(m.ap.rms_distance, Sd(x.col(0)) / kDegree, 1e-9);
     std::printf("%s: %d samples, tilt %.1f deg, bias |%.4f| rad/s, sway SD AP %.3f ML %.3f deg, "
                 "still |a| SD %.3f m/s^2, gyro RMS %.3f rad/s, ellipse %.3f deg^2\n",
-                trial, static_cast<int>(x.rows()), cal.mounting_tilt_rad / kDeg, cal.gyro_bias.norm(),
-                Sd(x.col(0)) / kDeg, Sd(x.col(1)) / kDeg, cal.still_acceleration_magnitude_sd,
+                trial, static_cast<int>(x.rows()), cal.mounting_tilt_rad / kDegree, cal.gyro_bias.norm(),
+                Sd(x.col(0)) / kDegree, Sd(x.col(1)) / kDegree, cal.still_acceleration_magnitude_sd,
                 cal.still_angular_rate_rms, m.confidence_ellipse_area);
   }
 }

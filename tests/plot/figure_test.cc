@@ -6,15 +6,10 @@
 #include <string>
 
 #include "core/plot/figure.h"
+#include "tests/plot/svg_text.h"
 
 namespace balance::plot {
 namespace {
-
-int Count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + needle.size())) ++n;
-  return n;
-}
 
 TEST(RenderFigureTest, LinePanelHasOnePolylinePerSeriesAndBalancedTags) {
   Figure fig;

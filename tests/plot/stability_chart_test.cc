@@ -12,6 +12,7 @@
 
 #include "core/plot/label_layout.h"
 #include "core/plot/stability_chart.h"
+#include "tests/plot/svg_text.h"
 
 namespace balance::plot {
 namespace {
@@ -70,12 +71,6 @@ std::vector<Box> Matches(const std::string& svg, const std::regex& re, int kind)
     }
   }
   return boxes;
-}
-
-int Count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
-  return n;
 }
 
 TEST(StabilityChartTest, TicksWithUnitsAndShadingOnlyWithAGrid) {
