@@ -16,7 +16,7 @@
 #   multi_replica_lb.sh REPO_DIR SERVER_BINARY CLI_BINARY [SUBJECTS=120]
 # Exits 77 (ctest: skipped) when nginx is not installed.
 set -euo pipefail
-repo="$1"; server="$2"; cli="$3"; subjects="${4:-120}"
+repo="$1"; server="$(readlink -f "$2")"; cli="$(readlink -f "$3")"; subjects="${4:-120}"
 nginx_bin="${NGINX:-$(command -v nginx || echo /usr/sbin/nginx)}"
 [ -x "$nginx_bin" ] || { echo "SKIP: nginx not installed (scripts/install-deps.sh installs nginx-light)"; exit 77; }
 # Identify flags for every call: enough work per subject (CR(m) with the
@@ -111,9 +111,11 @@ done
 curl -fsS "http://127.0.0.1:$lb_rest/readyz" >/dev/null || fail "GET /readyz through the balancer"
 echo "ok: 3 replicas (${replicas[*]}) behind nginx (REST $lb_rest, gRPC $lb_grpc)"
 
-# --- 3. Both cohorts through the balancer; kill -9 replica 2 mid-run. -----
+# --- 3. Both cohorts through the balancer; kill -9 replica 2 mid-run: once
+# a quarter of the gRPC cohort is done (the REST calls, one client process
+# each, are slower and then still running). 3 streams: one per replica.
 "$cli" --grpc "127.0.0.1:$lb_grpc" --retries 6 cohort --manifest "$work/data/manifest.csv" --out "$work/lb-grpc" \
-  --progress none "${identify_flags[@]}" >"$work/lb-grpc.out" 2>&1 &
+  --streams 3 --window 6 --progress none "${identify_flags[@]}" >"$work/lb-grpc.out" 2>&1 &
 grpc_client=$!
 rest_cohort "http://127.0.0.1:$lb_rest" "$work/lb-rest" \
   >"$work/lb-rest.out" 2>&1 &
@@ -122,10 +124,10 @@ victim_pid="${replica_pids[1]}"
 IFS=: read -r _ victim_rest victim_grpc <<<"${replicas[1]}"
 quarter=$(( subjects / 4 ))
 for _ in $(seq 1 600); do
-  done_grpc=$(cat "$work/lb-grpc/journal.jsonl" 2>/dev/null | wc -l)
-  done_rest=$(find "$work/lb-rest" -name '*.csv' 2>/dev/null | wc -l)
-  [ "$done_grpc" -ge "$quarter" ] && [ "$done_rest" -ge "$quarter" ] && break
-  sleep 0.05
+  done_grpc=$( { cat "$work/lb-grpc/journal.jsonl" 2>/dev/null || true; } | wc -l)
+  done_rest=$( { find "$work/lb-rest" -name "*.csv" 2>/dev/null || true; } | wc -l)
+  [ "$done_grpc" -ge "$quarter" ] && [ "$done_rest" -ge 1 ] && break
+  sleep 0.02
 done
 [ "$done_grpc" -lt "$subjects" ] && [ "$done_rest" -lt "$subjects" ] \
   || fail "a cohort finished before the kill ($done_grpc gRPC, $done_rest REST of $subjects): give each subject more work"
