@@ -97,7 +97,7 @@ for _ in $(seq 1 90); do
   sleep 1
 done
 curl -fsS "http://127.0.0.1:$LB_REST_PORT/readyz" >/dev/null || { "${compose[@]}" logs >&2 || true; fail "balancer /readyz"; }
-note "podman-compose up: balancer ready after $(since "$t0") s; $("${compose[@]}" ps 2>/dev/null | grep -c 'balance-id-[123]') replicas"
+note "podman-compose up: balancer ready after $(since "$t0") s; $("${compose[@]}" ps 2>/dev/null | grep -cE '_balance-id-[123]_[0-9]+') replicas"
 BALANCE_ID_TOKEN_FILE="$repo/docker/token.txt" BALANCE_ID_FORCE_PY=1 \
   bash "$repo/scripts/grpcurl-smoke.sh" "127.0.0.1:$LB_GRPC_PORT" | tail -n 1
 note "grpcurl-smoke.sh through the balancer (with token): passed"
