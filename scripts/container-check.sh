@@ -114,7 +114,8 @@ ok_rows=$(grep -c ',ok,' "$work/out/summary.csv" || true)
 note "cohort through the balancer: $subjects subjects x 5 x 9000 x 2 channels, $ok_rows ok in $(since "$t0") s"
 per_replica=""
 for r in 1 2 3; do
-  n="$("${compose[@]}" logs "balance-id-$r" 2>/dev/null | grep -c 'ScoreCohort' || true)"
+  c="$("$engine" ps --format '{{.Names}}' | grep -m1 -E "_balance-id-${r}_[0-9]+$" || true)"
+  n="$("$engine" logs "$c" 2>&1 | grep -c 'method=ScoreCohort' || true)"
   per_replica+=" balance-id-$r:$n"
 done
 note "ScoreCohort streams per replica (access log):$per_replica"
