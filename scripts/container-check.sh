@@ -97,7 +97,7 @@ for _ in $(seq 1 90); do
   sleep 1
 done
 curl -fsS "http://127.0.0.1:$LB_REST_PORT/readyz" >/dev/null || { "${compose[@]}" logs >&2 || true; fail "balancer /readyz"; }
-note "podman-compose up: balancer ready after $(since "$t0") s; $("${compose[@]}" ps 2>/dev/null | grep -c 'balance-id-[123]') replicas"
+note "podman-compose up: balancer ready after $(since "$t0") s; $("${compose[@]}" ps 2>/dev/null | grep -cE '_balance-id-[123]_[0-9]+') replicas"
 BALANCE_ID_TOKEN_FILE="$repo/docker/token.txt" BALANCE_ID_FORCE_PY=1 \
   bash "$repo/scripts/grpcurl-smoke.sh" "127.0.0.1:$LB_GRPC_PORT" | tail -n 1
 note "grpcurl-smoke.sh through the balancer (with token): passed"
@@ -114,7 +114,8 @@ ok_rows=$(grep -c ',ok,' "$work/out/summary.csv" || true)
 note "cohort through the balancer: $subjects subjects x 5 x 9000 x 2 channels, $ok_rows ok in $(since "$t0") s"
 per_replica=""
 for r in 1 2 3; do
-  n="$("${compose[@]}" logs "balance-id-$r" 2>/dev/null | grep -c 'ScoreCohort' || true)"
+  c="$("$engine" ps --format '{{.Names}}' | grep -m1 -E "_balance-id-${r}_[0-9]+$" || true)"
+  n="$("$engine" logs "$c" 2>&1 | grep -c 'method=ScoreCohort' || true)"
   per_replica+=" balance-id-$r:$n"
 done
 note "ScoreCohort streams per replica (access log):$per_replica"
