@@ -1,15 +1,35 @@
 #!/usr/bin/env bash
-# Runs the benchmarks and writes docs/benchmarks.md from their output: the
-# identification benchmarks (once per lag-product clone the CPU supports,
-# forced with BALANCE_ID_ISA), the numpy CR(10) peer baseline, and every
-# other Google Benchmark binary already built under $BUILD/bench/ (short
-# runs). Nothing in the report is typed by hand: every figure is a CPU time
-# from this run, next to the same-run baseline it is compared with.
+# Runs the benchmarks and writes docs/benchmarks.md from their output, and
+# the summary table of README.md (between its "benchmarks:begin/end"
+# markers) from the same figures:
+#   - identification, once per lag-product clone the CPU supports (forced
+#     with BALANCE_ID_ISA), each in the binary whose baselines are compiled
+#     for the same instruction set (bench_identification = SSE2,
+#     bench_identification_avx2, bench_identification_avx512), and the numpy
+#     CR(10) peer baseline;
+#   - the hot loops beside their same-run baselines: MVAR/AIC, the
+#     delayed-PD output-error fit, the gamma_1 grid, the DIP simulator;
+#   - the service on its default path (cache on: miss and hit, gRPC and
+#     REST) in the real server (bench_server_latency), small cached REST
+#     identify throughput with the access log on (wrk, run_wrk.sh), and a
+#     cohort over ScoreCohort (cohort_throughput.sh): subjects/s, CPU per
+#     subject and the cores 100 000 subjects per hour need;
+#   - every other Google Benchmark binary already built under $BUILD/bench/
+#     (short runs).
+# Nothing in the report is typed by hand: every figure is from this run,
+# next to the same-run baseline it is compared with, with the load average
+# (/proc/loadavg) read when it was measured. A part whose binaries are not
+# built is skipped and the report says so.
 #
 #   bench/run-all.sh [build-dir]      (default: build)
+#   BENCH_REPETITIONS=5 (identification, hot loops), COHORT_SUBJECTS=1000,
+#   SERVER_CALLS=100 (per latency figure), WRK_SECONDS=10
 #
 # Build first what should be measured, e.g.
-#   cmake --build build --target bench_identification bench_json_encode -j2
+#   cmake --build build -j2 --target bench_identification \
+#     bench_identification_avx2 bench_identification_avx512 bench_recovery \
+#     bench_delay_roots bench_control_simulator bench_server_latency \
+#     balance-id-server balance-id bench_clients_make_cohort
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
@@ -17,186 +37,92 @@ OUT="docs/benchmarks.md"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 MIN_TIME="${BENCH_MIN_TIME:-0.05}"
+REPS="${BENCH_REPETITIONS:-5}"
 CORE="${BENCH_CORE:-0}"  # one core: the kernels are single-threaded
 
 PYTHON=python3
 python3 -c 'import numpy' 2>/dev/null || PYTHON=/usr/bin/python3
 
+note_load() {  # note_load <name>: the load average when <name> ran
+  echo "$1 $(cut -d' ' -f1-3 /proc/loadavg)" >> "$TMP/loads.txt"
+}
+
 run() {  # run <name> <binary> [args...]: Google Benchmark JSON to $TMP/<name>.json
   local name="$1"; shift
   echo "running $name" >&2
+  note_load "$name"
   taskset -c "$CORE" "$@" --benchmark_format=json \
     --benchmark_out_format=json --benchmark_out="$TMP/$name.json" >/dev/null
 }
 
-ident="$BUILD/bench/identification/bench_identification"
+repeated=(--benchmark_min_time=0.2 --benchmark_repetitions="$REPS"
+          --benchmark_report_aggregates_only=true)
+
+ident_dir="$BUILD/bench/identification"
+ident="$ident_dir/bench_identification"
 [ -x "$ident" ] || { echo "build $ident first" >&2; exit 1; }
 isas="$("$ident" --benchmark_list_tests=true --benchmark_filter='LagProductSumsIsa' |
         wc -l)"
 names=(sse2 avx2 avx512)
 for ((i = 0; i < isas; ++i)); do
+  isa="${names[$i]}"
+  # The binary whose baselines are compiled for this clone's ISA.
+  bin="$ident"
+  [ "$isa" != sse2 ] && [ -x "${ident}_$isa" ] && bin="${ident}_$isa"
   # Estimate and kernel figures per clone; the full set once, native clone.
   if ((i == isas - 1)); then
-    BALANCE_ID_ISA="${names[$i]}" run "identification-${names[$i]}" "$ident" \
-      --benchmark_min_time=0.2 --benchmark_repetitions=3 \
-      --benchmark_report_aggregates_only=true
+    BALANCE_ID_ISA="$isa" run "identification-$isa" "$bin" "${repeated[@]}"
   else
-    BALANCE_ID_ISA="${names[$i]}" run "identification-${names[$i]}" "$ident" \
-      --benchmark_filter='Cr10|LagProductSums$|LagProductSumsNaive' \
-      --benchmark_min_time=0.2 --benchmark_repetitions=3 \
-      --benchmark_report_aggregates_only=true
+    BALANCE_ID_ISA="$isa" run "identification-$isa" "$bin" "${repeated[@]}" \
+      --benchmark_filter='Cr10|LagProductSums$|LagProductSumsNaive|Mvar'
   fi
 done
 echo "running numpy_cr" >&2
+note_load numpy
 taskset -c "$CORE" "$PYTHON" bench/identification/numpy_cr.py > "$TMP/numpy.json"
 
+# The hot loops outside identification, repeated like identification.
+hot() {  # hot <name> <binary> <filter>
+  [ -x "$2" ] || { echo "skipping $1: $2 not built" >&2; return 0; }
+  run "hot-$1" "$2" "${repeated[@]}" --benchmark_filter="$3"
+}
+hot recovery "$BUILD/bench/recovery/bench_recovery" 'FitAndSummarizeSubject/method:2/start:0|Baseline_MatMul256'
+hot delay "$BUILD/bench/delay/bench_delay_roots" 'DecayRateGrid/n:200/threads:1|Baseline_Eigen26|RightmostRoot/'
+hot simulator "$BUILD/bench/control/bench_control_simulator" 'SimulateDip|Baseline_Fixed4x4'
+
+# The service: the real server in process on loopback, default path.
+server_bench="$BUILD/bench/server/bench_server_latency"
+if [ -x "$server_bench" ]; then
+  # The native clone, and AVX2 forced when the CPU has a wider one.
+  for ((i = isas - 1; i >= 1 && i >= isas - 2; --i)); do
+    echo "running bench_server_latency (${names[$i]})" >&2
+    note_load "server-${names[$i]}"
+    BALANCE_ID_ISA="${names[$i]}" "$server_bench" "${SERVER_CALLS:-100}" \
+      > "$TMP/server-${names[$i]}.txt"
+  done
+else
+  echo "skipping the service latencies: $server_bench not built" >&2
+fi
+if [ -x "$BUILD/server/balance-id-server" ] && command -v wrk >/dev/null; then
+  echo "running run_wrk.sh" >&2
+  note_load wrk
+  bench/server/run_wrk.sh "$BUILD" 0 > "$TMP/wrk.txt" 2>&1
+fi
+if [ -x "$BUILD/server/balance-id-server" ] && [ -x "$BUILD/clients/balance-id" ] &&
+   [ -x "$BUILD/bench/clients/bench_clients_make_cohort" ]; then
+  echo "running cohort_throughput.sh" >&2
+  note_load cohort
+  bench/clients/cohort_throughput.sh "$BUILD" "${COHORT_SUBJECTS:-1000}" > "$TMP/cohort.txt"
+fi
+
 while IFS= read -r bin; do
-  [ "$bin" = "$ident" ] && continue
+  case "$(basename "$bin")" in
+    bench_identification*|bench_recovery|bench_delay_roots|bench_control_simulator) continue ;;
+  esac
   # Google Benchmark binaries only (not through `grep -q`: with pipefail
   # its early exit can fail the pipe when ldd gets SIGPIPE).
   [[ "$(ldd "$bin" 2>/dev/null)" == *libbenchmark* ]] || continue
   run "other-$(basename "$bin")" "$bin" --benchmark_min_time="$MIN_TIME"
 done < <(find "$BUILD/bench" -type f -executable -not -path '*/CMakeFiles/*' | sort)
 
-"$PYTHON" - "$TMP" "$OUT" <<'EOPY'
-import glob, json, os, re, subprocess, sys, datetime
-
-tmp, out = sys.argv[1], sys.argv[2]
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
-
-def cpu_us(b):
-    scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b.get("time_unit", "ns")]
-    return b["cpu_time"] * scale
-
-def figures(doc):
-    """name -> CPU microseconds (median aggregate when repeated)."""
-    result = {}
-    for b in doc["benchmarks"]:
-        if b.get("run_type") == "aggregate":
-            if b.get("aggregate_name") != "median":
-                continue
-            name = b["run_name"]
-        else:
-            name = b["name"]
-        result[name] = cpu_us(b)
-    return result
-
-def fmt(us):
-    return f"{us / 1000:.3f} ms" if us >= 1000 else f"{us:.2f} us"
-
-cpu = "unknown"
-with open("/proc/cpuinfo") as f:
-    for line in f:
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-flags = open("/proc/cpuinfo").read()
-mhz_match = re.search(r"cpu MHz\s*:\s*([0-9.]+)", flags)
-mhz = mhz_match.group(1) if mhz_match else "?"
-isa_flags = [x for x in ("sse2", "avx2", "fma", "avx512f") if re.search(rf"\b{x}\b", flags)]
-load_avg = open("/proc/loadavg").read().split()[:3]
-numpy = load(os.path.join(tmp, "numpy.json"))
-
-lines = [
-    "# Benchmarks",
-    "",
-    "Generated by `bench/run-all.sh`; do not edit. CPU times on one core "
-    "(`taskset`), medians of 3 repetitions for identification, single short "
-    "runs elsewhere. Ratio = baseline time / time (> 1: faster than the "
-    "baseline measured in the same run).",
-    "",
-    f"- date: {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}",
-    f"- CPU: {cpu}, {os.cpu_count()} cores; instruction sets: {' '.join(isa_flags)}",
-    f"- load average after the run: {' '.join(load_avg)} (other work on the "
-    "machine inflates wall time; CPU time is reported)",
-    f"- numpy {numpy['numpy']}, BLAS loaded: {', '.join(numpy['blas']) or 'unknown'}"
-    f" (OPENBLAS_CORETYPE={numpy['OPENBLAS_CORETYPE'] or 'unset'})",
-    "",
-    "## Identification: CR(10) on 5 trials x 9000 samples x 4 channels",
-    "",
-    "| clone | figure | time | baseline | baseline time | ratio |",
-    "| --- | --- | --- | --- | --- | --- |",
-]
-pairs = [
-    ("BM_Cr10/jackknife:0", "BM_Cr10GemmPerLagBaseline"),
-    ("BM_Cr10/jackknife:0", "BM_Cr10NaiveLoopsBaseline"),
-    ("BM_Cr10/jackknife:0", "numpy"),
-    ("BM_Cr10/jackknife:1", "BM_Cr10GemmPerLagBaseline"),
-    ("BM_LagProductSums", "BM_LagProductSumsNaive"),
-]
-kernel_rates = []
-for path in sorted(glob.glob(os.path.join(tmp, "identification-*.json"))):
-    doc = load(path)
-    isa = doc["context"].get("lag_product_isa", "?")
-    fig = figures(doc)
-    for name, base in pairs:
-        if name not in fig:
-            continue
-        base_us = numpy["median_us"] if base == "numpy" else fig.get(base)
-        base_name = "numpy_cr.py (median)" if base == "numpy" else base
-        if base_us is None:
-            continue
-        lines.append(f"| {isa} | {name} | {fmt(fig[name])} | {base_name} | "
-                     f"{fmt(base_us)} | {base_us / fig[name]:.1f}x |")
-    for name, us in sorted(fig.items()):
-        if name.startswith("BM_LagProductSumsIsa"):
-            label = {"0": "sse2", "1": "avx2", "2": "avx512"}[name.rsplit(":", 1)[1]]
-            lines.append(f"| {isa} | {name} ({label} kernel, one trial) | {fmt(us)} | "
-                         f"BM_LagProductSumsNaive | {fmt(fig['BM_LagProductSumsNaive'])} | "
-                         f"{fig['BM_LagProductSumsNaive'] / us:.1f}x |")
-    # One trial: 4 x 4 channel pairs x 12 lags x ~9000 samples of
-    # multiply-adds; against the clock this shows how close a clone runs
-    # to the FMA units' peak.
-    if "BM_LagProductSums" in fig:
-        madds = 16 * 12 * (9000 - 5.5)
-        kernel_rates.append(f"{isa}: {madds / fig['BM_LagProductSums'] / 1e3:.2f} G multiply-adds/s")
-    used = {p for pair in pairs for p in pair} | {n for n in fig if "Isa" in n}
-    for name, us in sorted(fig.items()):
-        if name not in used:
-            lines.append(f"| {isa} | {name} | {fmt(us)} | - | - | - |")
-
-lines += ["", "Lag-product kernel (BM_LagProductSums, one trial): " + "; ".join(kernel_rates)
-          + f" (clock: {mhz} MHz nominal)."]
-
-def baseline_for(name, names):
-    """The same-binary baseline whose name shares the longest stem."""
-    def stem(n):
-        return re.sub(r"^BM_(Baseline_?)?", "", n)
-    is_base = lambda n: re.search(r"Baseline|Reference|Naive", n) is not None
-    if is_base(name):
-        return None
-    best, best_len = None, 2
-    for other in names:
-        if other == name or not is_base(other):
-            continue
-        a, b = stem(name), re.sub(r"(Protobuf)?(Baseline|Reference)", "", stem(other))
-        common = len(os.path.commonprefix([a, b]))
-        if common > best_len:
-            best, best_len = other, common
-    return best
-
-for path in sorted(glob.glob(os.path.join(tmp, "other-*.json"))):
-    doc = load(path)
-    binary = os.path.basename(path)[len("other-"):-len(".json")]
-    fig = figures(doc)
-    lines += ["", f"## {binary}", "",
-              "| figure | time | baseline | baseline time | ratio |",
-              "| --- | --- | --- | --- | --- |"]
-    extra = {b["name"]: b for b in doc["benchmarks"]}
-    for name, us in fig.items():
-        base = baseline_for(name, fig)
-        rate = extra.get(name, {}).get("bytes_per_second")
-        shown = fmt(us) + (f" ({rate / 1e6:.0f} MB/s)" if rate else "")
-        if base:
-            lines.append(f"| {name} | {shown} | {base} | {fmt(fig[base])} | "
-                         f"{fig[base] / us:.1f}x |")
-        else:
-            lines.append(f"| {name} | {shown} | - | - | - |")
-
-with open(out, "w") as f:
-    f.write("\n".join(lines) + "\n")
-print(f"wrote {out}", file=sys.stderr)
-EOPY
+"$PYTHON" bench/benchmarks_report.py "$TMP" "$OUT" README.md "$BUILD"

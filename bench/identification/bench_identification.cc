@@ -4,14 +4,18 @@
 //   taskset -c 0 ./bench_identification --benchmark_repetitions=5
 // Targets: BM_Cr10 at least 4x faster than BM_Cr10GemmPerLagBaseline and
 // 10x faster than numpy (bench/identification/numpy_cr.py), on AVX2 and on
-// AVX-512. The context lines name the CPU and the lag-product clone that
-// ran; BALANCE_ID_ISA=sse2|avx2 measures an older CPU's clone here.
+// AVX-512, the GEMM compiled for the clone's instruction set
+// (BM_Cr10GemmPerLagBaseline/isa:N, one per ISA the CPU supports). The
+// context lines name the CPU, the lag-product clone that ran and the
+// instruction sets of the library's Eigen (SSE2) and of the GEMM baseline
+// of that clone; BALANCE_ID_ISA=sse2|avx2 measures an older CPU's clone here.
 #include <fstream>
 #include <random>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "bench/identification/gemm_per_lag.h"
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
 #include "core/identification/lag_products.h"
@@ -74,20 +78,37 @@ Autocorrelation NaiveAutocorrelation(const TrialSet& data, int max_lag) {
 }
 
 // Baseline 2: "numpy-like" - one matrix product per lag,
-// z[k:].T @ z[:N-k] / (N-k), as numpy/MATLAB code would write it (Eigen GEMM).
-Autocorrelation GemmPerLagAutocorrelation(const TrialSet& data, int max_lag) {
+// z[k:].T @ z[:N-k] / (N-k), as numpy/MATLAB code would write it (Eigen
+// GEMM compiled for the instruction set `isa`, gemm_per_lag.h).
+bench::GemmPerLagSums GemmFor(LagProductIsa isa) {
+  switch (isa) {
+    case LagProductIsa::kAvx2: return bench::GemmPerLagSumsAvx2;
+    case LagProductIsa::kAvx512: return bench::GemmPerLagSumsAvx512;
+    default: return bench::GemmPerLagSumsSse2;
+  }
+}
+
+const char* GemmSimd(LagProductIsa isa) {
+  switch (isa) {
+    case LagProductIsa::kAvx2: return bench::GemmPerLagSimdAvx2();
+    case LagProductIsa::kAvx512: return bench::GemmPerLagSimdAvx512();
+    default: return bench::GemmPerLagSimdSse2();
+  }
+}
+
+Autocorrelation GemmPerLagAutocorrelation(const TrialSet& data, int max_lag,
+                                          LagProductIsa isa) {
+  const bench::GemmPerLagSums sums_of = GemmFor(isa);
   Autocorrelation r;
   r.max_lag = max_lag;
   r.num_channels = kChannels;
   r.mean = Eigen::MatrixXd::Zero(kChannels, kChannels * (max_lag + 1));
   for (const auto& trial : data.trials) {
-    const Eigen::MatrixXd centered = trial.rowwise() - trial.colwise().mean();
-    const Eigen::Index n = centered.rows();
+    const Eigen::Index n = trial.rows();
     Eigen::MatrixXd sums(kChannels, kChannels * (max_lag + 1));
+    sums_of(trial.data(), n, kChannels, max_lag, sums.data());
     for (int k = 0; k <= max_lag; ++k) {
-      LagBlock(sums, k).noalias() =
-          centered.bottomRows(n - k).transpose() * centered.topRows(n - k) /
-          static_cast<double>(n - k);
+      LagBlock(sums, k) /= static_cast<double>(n - k);
     }
     r.mean += sums;
     r.per_trial.push_back(sums);
@@ -95,6 +116,12 @@ Autocorrelation GemmPerLagAutocorrelation(const TrialSet& data, int max_lag) {
   }
   r.mean /= static_cast<double>(data.trials.size());
   return r;
+}
+
+// Registers one argument per instruction set this CPU supports.
+void PerSupportedIsa(benchmark::internal::Benchmark* b) {
+  b->ArgName("isa");
+  for (LagProductIsa isa : LagProductSupportedIsas()) b->Arg(static_cast<int>(isa));
 }
 
 EstimatorOptions Options(bool jackknife) {
@@ -122,15 +149,18 @@ void BM_Cr10NaiveLoopsBaseline(benchmark::State& state) {
 }
 BENCHMARK(BM_Cr10NaiveLoopsBaseline)->Unit(benchmark::kMicrosecond);
 
+// Argument: the LagProductIsa whose instruction set the GEMM is compiled for.
 void BM_Cr10GemmPerLagBaseline(benchmark::State& state) {
+  const auto isa = static_cast<LagProductIsa>(state.range(0));
+  state.SetLabel(GemmSimd(isa));
   const EstimatorOptions options = Options(false);
   for (auto _ : state) {
-    const Autocorrelation r = GemmPerLagAutocorrelation(Data(), kM + 1);
+    const Autocorrelation r = GemmPerLagAutocorrelation(Data(), kM + 1, isa);
     benchmark::DoNotOptimize(
         EstimateFromAutocorrelation(r, EstimatorMethod::kCr, kM, options).A.data());
   }
 }
-BENCHMARK(BM_Cr10GemmPerLagBaseline)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cr10GemmPerLagBaseline)->Apply(PerSupportedIsa)->Unit(benchmark::kMicrosecond);
 
 void BM_LagProductSums(benchmark::State& state) {
   const Eigen::MatrixXd& z = Data().trials[0];
@@ -149,10 +179,7 @@ void BM_LagProductSumsIsa(benchmark::State& state) {
     benchmark::DoNotOptimize(LagProductSums(z, kM + 1, isa).data());
   }
 }
-BENCHMARK(BM_LagProductSumsIsa)->ArgName("isa")->Apply([](auto* b) {
-  for (LagProductIsa isa : LagProductSupportedIsas())
-    b->Arg(static_cast<int>(isa));
-})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LagProductSumsIsa)->Apply(PerSupportedIsa)->Unit(benchmark::kMicrosecond);
 
 void BM_LagProductSumsNaive(benchmark::State& state) {
   const Eigen::MatrixXd& z = Data().trials[0];
@@ -197,6 +224,28 @@ void BM_MvarAic10(benchmark::State& state) {
 }
 BENCHMARK(BM_MvarAic10)->Unit(benchmark::kMicrosecond);
 
+// The same AIC search over p = 1..10 from per-lag GEMM autocorrelations
+// (GEMM compiled for the active clone's instruction set).
+void BM_MvarAic10GemmPerLagBaseline(benchmark::State& state) {
+  const MvarOptions options;
+  for (auto _ : state) {
+    const Autocorrelation r =
+        GemmPerLagAutocorrelation(Data(), options.max_order, LagProductActiveIsa());
+    benchmark::DoNotOptimize(EstimateMvarFromAutocorrelation(r, options).order);
+  }
+}
+BENCHMARK(BM_MvarAic10GemmPerLagBaseline)->Unit(benchmark::kMicrosecond);
+
+// The Yule-Walker solves and AIC alone (autocorrelations precomputed).
+void BM_MvarAic10SolveOnly(benchmark::State& state) {
+  const MvarOptions options;
+  const Autocorrelation r = ComputeAutocorrelation(Data(), options.max_order, true);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EstimateMvarFromAutocorrelation(r, options).order);
+  }
+}
+BENCHMARK(BM_MvarAic10SolveOnly)->Unit(benchmark::kMicrosecond);
+
 std::string CpuModel() {
   std::ifstream cpuinfo("/proc/cpuinfo");
   std::string line;
@@ -213,6 +262,8 @@ std::string CpuModel() {
 
 int main(int argc, char** argv) {
   using namespace balance::identification;
+  benchmark::AddCustomContext("eigen_simd_library", Eigen::SimdInstructionSetsInUse());
+  benchmark::AddCustomContext("eigen_simd_gemm_baseline", GemmSimd(LagProductActiveIsa()));
   benchmark::AddCustomContext("cpu_model", CpuModel());
   benchmark::AddCustomContext("lag_product_isa",
                               LagProductIsaName(LagProductActiveIsa()));

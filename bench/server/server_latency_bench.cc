@@ -1,6 +1,7 @@
 // Round-trip latency of IdentifySystem on the issue-5 request (5 trials x
 // 9000 x 4 channels) against an in-process server on loopback: gRPC,
-// REST JSON and REST protobuf (cache bypassed: full decode + CR(10) +
+// REST JSON and REST protobuf: on the default path (cache on, a request
+// not yet cached) and with the cache bypassed (full decode + CR(10) +
 // encode), cache hits on both transports, and two transport floors:
 // GetCapabilities (an empty request) and the same 1.4 MB request rejected
 // before any work (gRPC: by a second server that requires a token, after
@@ -66,6 +67,43 @@ int main(int argc, char** argv) {
   rest.set_tcp_nodelay(true);
   rest.set_keep_alive(true);
 
+  {
+    // The default path (cache on, the request not yet cached: key, lookup,
+    // compute, encode; the cache write is queued off the response path).
+    // Each call changes the first sample so that its key is new; the
+    // change costs nanoseconds (one double in place).
+    balance::v1::IdentifySystemRequest fresh = cached;
+    auto* first = fresh.mutable_recording()->mutable_trials(0)->mutable_data();
+    const double base = first->Get(0);
+    int variant = 0;
+    Report("gRPC IdentifySystem, default path, cache miss", n, [&] {
+      first->Set(0, base * (1.0 + 1e-9 * ++variant));
+      grpc::ClientContext ctx;
+      balance::v1::IdentifySystemResponse out;
+      return stub->IdentifySystem(&ctx, fresh, &out).ok() &&
+             out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
+    });
+    // REST protobuf: the serialized request patched in place at the bytes
+    // of the first sample.
+    std::string body = cached.SerializeAsString();
+    const std::string needle(reinterpret_cast<const char*>(&base), sizeof(base));
+    const size_t at = body.find(needle);
+    if (at == std::string::npos) return 1;
+    Report("REST protobuf IdentifySystem, default path, cache miss", n, [&] {
+      const double value = base * (1.0 + 1e-9 * ++variant);
+      body.replace(at, sizeof(value), reinterpret_cast<const char*>(&value), sizeof(value));
+      auto r = rest.Post("/v1:identifySystem", {{"Accept", "application/x-protobuf"}}, body,
+                         "application/x-protobuf");
+      return r && r->status == 200 && r->get_header_value("X-Cache") == "MISS";
+    });
+    const balance::server::MethodSpec* method = app.service().FindMethod("IdentifySystem");
+    Report("in-process IdentifySystem, computed (no transport)", n, [&] {
+      balance::v1::IdentifySystemRequest request = uncached;
+      balance::v1::IdentifySystemResponse out;
+      balance::server::CallOutcome outcome;
+      return app.service().Call(*method, &request, &out, {nullptr, "bench"}, &outcome).ok();
+    });
+  }
   Report("gRPC GetCapabilities (transport floor)", n, [&] {
     grpc::ClientContext ctx;
     balance::v1::Capabilities out;

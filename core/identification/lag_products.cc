@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
+#include <utility>
 
 #include "core/common/check.h"
 
@@ -64,21 +65,61 @@ struct Problem {
   }
 };
 
+// The lagged vector of lag k0 + j (0 <= j < W) at step t is
+// z_b[t-k0-j .. t-k0-j+W): the last j elements of `previous` (the block of
+// W before z_b[t-k0]) followed by the first W-j of `next` (z_b[t-k0 ..]).
+template <int W, int j>
+inline typename Simd<W>::Vector Shifted(const typename Simd<W>::Vector& previous,
+                                        const typename Simd<W>::Vector& next) {
+  if constexpr (j == 0) {
+    return next;
+  } else {
+    return [&]<int... i>(std::integer_sequence<int, i...>) {
+      return __builtin_shufflevector(previous, next, (W - j + i)...);
+    }(std::make_integer_sequence<int, W>{});
+  }
+}
+
 // Adds sum_{u in [begin, end)} z_a[u] z_b[u - k] to S(k)(a, b) for the tile's
 // channels a0..a0+kA-1 and lags k0..k0+kK-1. Requires begin >= k0 + kK - 1 so
 // that every lagged index is >= 0.
-template <int W, int kA, int kK>
+//
+// kShift: the kK lagged vectors of a step come from one load of z_b and the
+// previous step's, shifted in registers (kK <= W), instead of kK unaligned
+// loads. That trades loads (two ports, and a load crossing a cache line
+// costs two) for shuffles on a port the 256-bit FMAs do not use; in the AVX2
+// 4 x 3 tile it takes the loads per step from 10 to 5 (GCC re-loads one
+// lagged vector per FMA as a memory operand otherwise). With AVX-512 on
+// Intel the shuffle port also runs 512-bit FMAs, so that clone loads.
+template <int W, int kA, int kK, bool kShift>
 inline void Tile(const Problem& p, int a0, int b, int k0, Eigen::Index begin,
                  Eigen::Index end) {
   using Vector = typename Simd<W>::Vector;
+  static_assert(!kShift || kK <= W, "shifted lags come from two vectors");
   const double* zb = p.Column(b);
   Vector acc[kA][kK];
   for (int a = 0; a < kA; ++a)
     for (int k = 0; k < kK; ++k) acc[a][k] = Vector{};
   Eigen::Index t = begin;
+  Vector previous{};
+  if constexpr (kShift) {
+    // Only its last kK - 1 elements are used; those before z_b[0] stay 0.
+    for (int i = 0; i < W; ++i) {
+      const Eigen::Index u = t - k0 - W + i;
+      previous[i] = u >= 0 ? zb[u] : 0.0;
+    }
+  }
   for (; t + W <= end; t += W) {
     Vector lagged[kK];
-    for (int k = 0; k < kK; ++k) lagged[k] = Load<W>(zb + t - (k0 + k));
+    if constexpr (kShift) {
+      const Vector next = Load<W>(zb + t - k0);
+      [&]<int... k>(std::integer_sequence<int, k...>) {
+        ((lagged[k] = Shifted<W, k>(previous, next)), ...);
+      }(std::make_integer_sequence<int, kK>{});
+      previous = next;
+    } else {
+      for (int k = 0; k < kK; ++k) lagged[k] = Load<W>(zb + t - (k0 + k));
+    }
     for (int a = 0; a < kA; ++a) {
       const Vector current = Load<W>(p.Column(a0 + a) + t);
       for (int k = 0; k < kK; ++k) acc[a][k] += current * lagged[k];
@@ -96,25 +137,27 @@ inline void Tile(const Problem& p, int a0, int b, int k0, Eigen::Index begin,
 }
 
 // Picks the tile for the remaining lags (< kK) at compile time.
-template <int W, int kA, int kK>
+template <int W, int kA, int kK, bool kShift>
 inline void TileLags(const Problem& p, int a0, int b, int k0, int lags,
                      Eigen::Index begin, Eigen::Index end) {
   if constexpr (kK > 1) {
-    if (lags < kK) return TileLags<W, kA, kK - 1>(p, a0, b, k0, lags, begin, end);
+    if (lags < kK) {
+      return TileLags<W, kA, kK - 1, kShift>(p, a0, b, k0, lags, begin, end);
+    }
   }
-  Tile<W, kA, kK>(p, a0, b, k0, begin, end);
+  Tile<W, kA, kK, kShift>(p, a0, b, k0, begin, end);
 }
 
-template <int W, int kA, int kK>
+template <int W, int kA, int kK, bool kShift>
 inline void TileChannels(const Problem& p, int a0, int channels, int b, int k0,
                          int lags, Eigen::Index begin, Eigen::Index end) {
   if constexpr (kA > 1) {
     if (channels < kA) {
-      return TileChannels<W, kA - 1, kK>(p, a0, channels, b, k0, lags, begin,
-                                         end);
+      return TileChannels<W, kA - 1, kK, kShift>(p, a0, channels, b, k0, lags,
+                                                 begin, end);
     }
   }
-  TileLags<W, kA, kK>(p, a0, b, k0, lags, begin, end);
+  TileLags<W, kA, kK, kShift>(p, a0, b, k0, lags, begin, end);
 }
 
 // Samples per cache block: the block of all channels stays in the L2
@@ -124,7 +167,7 @@ inline void TileChannels(const Problem& p, int a0, int channels, int b, int k0,
 // per accumulator.
 constexpr Eigen::Index kBlockBytes = 256 * 1024;
 
-template <int W, int kA, int kK>
+template <int W, int kA, int kK, bool kShift>
 inline void Kernel(const Problem& p, int max_lag) {
   std::fill(p.out, p.out + p.n_channels * p.n_channels * (max_lag + 1), 0.0);
   const int channels = static_cast<int>(p.n_channels);
@@ -147,28 +190,41 @@ inline void Kernel(const Problem& p, int max_lag) {
       for (int k0 = 0; k0 <= max_lag; k0 += kK) {
         const int lags = std::min(kK, max_lag + 1 - k0);
         for (int a0 = 0; a0 < channels; a0 += kA) {
-          TileChannels<W, kA, kK>(p, a0, std::min(kA, channels - a0), b, k0,
-                                  lags, begin, end);
+          TileChannels<W, kA, kK, kShift>(p, a0, std::min(kA, channels - a0),
+                                          b, k0, lags, begin, end);
         }
       }
     }
   }
 }
 
+#ifndef BID_SHIFT_SSE2
+#define BID_SHIFT_SSE2 0
+#endif
+#ifndef BID_SHIFT_AVX2
+#define BID_SHIFT_AVX2 1
+#endif
+#ifndef BID_SHIFT_AVX512
+#define BID_SHIFT_AVX512 0
+#endif
+constexpr bool kShiftBaseline = BID_SHIFT_SSE2;
+constexpr bool kShiftAvx2 = BID_SHIFT_AVX2;
+constexpr bool kShiftAvx512 = BID_SHIFT_AVX512;
+
 // One function per instruction set; flatten inlines the templates so that
 // they are compiled for the function's target too.
 __attribute__((flatten)) void KernelBaseline(const Problem& p, int max_lag) {
-  Kernel<2, 4, 2>(p, max_lag);
+  Kernel<2, 4, 2, kShiftBaseline>(p, max_lag);
 }
 
 __attribute__((target("avx2,fma"), flatten)) void KernelAvx2(const Problem& p,
                                                              int max_lag) {
-  Kernel<4, 4, 3>(p, max_lag);
+  Kernel<4, 4, 3, kShiftAvx2>(p, max_lag);
 }
 
 __attribute__((target("avx512f"), flatten)) void KernelAvx512(
     const Problem& p, int max_lag) {
-  Kernel<8, 4, 6>(p, max_lag);
+  Kernel<8, 4, 6, kShiftAvx512>(p, max_lag);
 }
 
 bool Supported(LagProductIsa isa) {
