@@ -120,18 +120,22 @@ def main():
         ident[doc["context"].get("lag_product_isa", "?")] = (doc, figures(doc))
     order = [i for i in ("sse2", "avx2", "avx512") if i in ident]
     native = order[-1] if order else None
-    sse2_gemm = ident["sse2"][1].get("BM_Cr10GemmPerLagBaseline") if "sse2" in ident else None
+    isa_index = {"sse2": 0, "avx2": 1, "avx512": 2}
+
+    def gemm_name(isa):
+        return f"BM_Cr10GemmPerLagBaseline/isa:{isa_index[isa]}"
 
     summary = []  # (what, target, measured)
     for isa in order:
         doc, fig = ident[isa]
         t = fig["BM_Cr10/jackknife:0"]
-        gemm = fig["BM_Cr10GemmPerLagBaseline"]
-        eig = doc["context"].get("baseline_isa", "sse2")
-        measured = (f"{fmt(t)}: **{gemm / t:.1f}×** GEMM ({fmt(gemm)}, Eigen compiled for {eig}), "
-                    f"{numpy['median_us'] / t:.1f}× numpy ({fmt(numpy['median_us'])})")
+        gemm = fig[gemm_name(isa)]
+        measured = (f"{fmt(t)}: **{gemm / t:.1f}×** per-lag GEMM compiled for {isa} "
+                    f"({fmt(gemm)}), {numpy['median_us'] / t:.1f}× numpy "
+                    f"({fmt(numpy['median_us'])})")
+        sse2_gemm = fig.get(gemm_name("sse2"))
         if sse2_gemm and isa != "sse2":
-            measured += f"; {sse2_gemm / t:.1f}× the SSE2-compiled GEMM"
+            measured += f"; {sse2_gemm / t:.1f}× the SSE2-compiled GEMM ({fmt(sse2_gemm)})"
         summary.append((f"CR(10), 5 trials × 9000 × 4, one core, {isa} clone "
                         f"(load {loads.get('identification-' + isa, '?')})",
                         "≥ 4× per-lag GEMM of the same ISA, ≥ 10× numpy" if isa != "sse2" else "—",
@@ -259,27 +263,30 @@ def main():
         "",
         "## Identification: CR(10) on 5 trials x 9000 samples x 4 channels",
         "",
-        "Each clone runs in the binary whose baselines (Eigen's products) are "
-        "compiled for the same instruction set: bench_identification (SSE2), "
-        "bench_identification_avx2 (-mavx2 -mfma), bench_identification_avx512 "
-        "(-mavx512f); the `baseline Eigen` column is Eigen::SimdInstructionSetsInUse() "
-        "of that binary.",
+        "BM_Cr10GemmPerLagBaseline/isa:N is the per-lag GEMM with Eigen compiled "
+        "for SSE2 (0), AVX2+FMA (1) or AVX-512 (2) (bench/identification/"
+        "gemm_per_lag.cc, one object per ISA in the same binary); each clone is "
+        "compared with the GEMM of its own ISA first. The solve (EstimateFromAutocorrelation) "
+        "is the library's SSE2 code on both sides. `baseline Eigen` is "
+        "Eigen::SimdInstructionSetsInUse() of the clone's GEMM.",
         "",
         "| clone | baseline Eigen | figure | time | baseline | baseline time | ratio |",
         "| --- | --- | --- | --- | --- | --- | --- |",
     ]
-    pairs = [
-        ("BM_Cr10/jackknife:0", "BM_Cr10GemmPerLagBaseline"),
-        ("BM_Cr10/jackknife:0", "BM_Cr10NaiveLoopsBaseline"),
-        ("BM_Cr10/jackknife:0", "numpy"),
-        ("BM_Cr10/jackknife:1", "BM_Cr10GemmPerLagBaseline"),
-        ("BM_LagProductSums", "BM_LagProductSumsNaive"),
-        ("BM_MvarAic10", "BM_MvarAic10GemmPerLagBaseline"),
-    ]
     kernel_rates = []
     for isa in order:
         doc, fig = ident[isa]
-        eig = doc["context"].get("eigen_simd", "?")
+        eig = doc["context"].get("eigen_simd_gemm_baseline", "?")
+        pairs = [
+            ("BM_Cr10/jackknife:0", gemm_name(isa)),
+            ("BM_Cr10/jackknife:0", gemm_name("sse2")),
+            ("BM_Cr10/jackknife:0", "BM_Cr10NaiveLoopsBaseline"),
+            ("BM_Cr10/jackknife:0", "numpy"),
+            ("BM_Cr10/jackknife:1", gemm_name(isa)),
+            ("BM_LagProductSums", "BM_LagProductSumsNaive"),
+            ("BM_MvarAic10", "BM_MvarAic10GemmPerLagBaseline"),
+        ]
+        pairs = list(dict.fromkeys(pairs))  # sse2: its own GEMM is the SSE2 one
         for name, base in pairs:
             if name not in fig:
                 continue
@@ -302,7 +309,8 @@ def main():
             madds = 16 * 12 * (9000 - 5.5)
             kernel_rates.append(f"{isa}: {madds / fig['BM_LagProductSums'] / 1e3:.2f} "
                                 "G multiply-adds/s")
-        used = {p for pair in pairs for p in pair} | {n for n in fig if "Isa" in n}
+        used = ({p for pair in pairs for p in pair} | {n for n in fig if "Isa" in n}
+                | {n for n in fig if n.startswith("BM_Cr10GemmPerLagBaseline")})
         for name, us in sorted(fig.items()):
             if name not in used:
                 lines.append(f"| {isa} | {eig} | {name} | {fmt(us)} | - | - | - |")
@@ -321,6 +329,10 @@ def main():
         for figure, us in sorted((fig or {}).items()):
             lines.append(f"| {name} | {figure} | {fmt(us)} | - | - | - |")
 
+    skipped_path = os.path.join(tmp, "skipped.txt")
+    skipped = open(skipped_path).read().split("\n") if os.path.exists(skipped_path) else []
+    if not hot_rows:
+        lines.append("| (not measured in this run) | | | | | |")
     lines += ["", "## Service, default path (the real server in process, loopback)", "",
               "bench_server_latency: p50/p90/p99 of round trips; `default path` = cache on "
               "and the request not yet cached (each call changes one sample), `computed` = "
@@ -332,6 +344,8 @@ def main():
     if wrk_text:
         lines += ["", f"### REST throughput, small cached request (run_wrk.sh, load "
                   f"{loads.get('wrk', '?')})", "", "```", wrk_text.strip(), "```"]
+    if not servers:
+        lines += ["", "Not measured in this run."]
     if cohort_text:
         lines += ["", f"## Cohort (cohort_throughput.sh, load {loads.get('cohort', '?')})", "",
                   "```", cohort_text.strip(), "```"]
@@ -354,6 +368,9 @@ def main():
             else:
                 lines.append(f"| {name} | {shown} | - | - | - |")
 
+    skipped = [x for x in skipped if x]
+    if skipped:
+        lines += ["", "## Not run", "", *[f"- {x}" for x in skipped]]
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
     print(f"wrote {out}", file=sys.stderr)

@@ -3,10 +3,9 @@
 # the summary table of README.md (between its "benchmarks:begin/end"
 # markers) from the same figures:
 #   - identification, once per lag-product clone the CPU supports (forced
-#     with BALANCE_ID_ISA), each in the binary whose baselines are compiled
-#     for the same instruction set (bench_identification = SSE2,
-#     bench_identification_avx2, bench_identification_avx512), and the numpy
-#     CR(10) peer baseline;
+#     with BALANCE_ID_ISA), each beside the per-lag GEMM baseline compiled
+#     for the same instruction set (and the SSE2 one), and the numpy CR(10)
+#     peer baseline;
 #   - the hot loops beside their same-run baselines: MVAR/AIC, the
 #     delayed-PD output-error fit, the gamma_1 grid, the DIP simulator;
 #   - the service on its default path (cache on: miss and hit, gRPC and
@@ -26,8 +25,7 @@
 #   SERVER_CALLS=100 (per latency figure), WRK_SECONDS=10
 #
 # Build first what should be measured, e.g.
-#   cmake --build build -j2 --target bench_identification \
-#     bench_identification_avx2 bench_identification_avx512 bench_recovery \
+#   cmake --build build -j2 --target bench_identification bench_recovery \
 #     bench_delay_roots bench_control_simulator bench_server_latency \
 #     balance-id-server balance-id bench_clients_make_cohort
 set -euo pipefail
@@ -42,6 +40,11 @@ CORE="${BENCH_CORE:-0}"  # one core: the kernels are single-threaded
 
 PYTHON=python3
 python3 -c 'import numpy' 2>/dev/null || PYTHON=/usr/bin/python3
+
+skip() {  # skip <why>: noted in the report
+  echo "skipping $1" >&2
+  echo "$1" >> "$TMP/skipped.txt"
+}
 
 note_load() {  # note_load <name>: the load average when <name> ran
   echo "$1 $(cut -d' ' -f1-3 /proc/loadavg)" >> "$TMP/loads.txt"
@@ -66,14 +69,11 @@ isas="$("$ident" --benchmark_list_tests=true --benchmark_filter='LagProductSumsI
 names=(sse2 avx2 avx512)
 for ((i = 0; i < isas; ++i)); do
   isa="${names[$i]}"
-  # The binary whose baselines are compiled for this clone's ISA.
-  bin="$ident"
-  [ "$isa" != sse2 ] && [ -x "${ident}_$isa" ] && bin="${ident}_$isa"
   # Estimate and kernel figures per clone; the full set once, native clone.
   if ((i == isas - 1)); then
-    BALANCE_ID_ISA="$isa" run "identification-$isa" "$bin" "${repeated[@]}"
+    BALANCE_ID_ISA="$isa" run "identification-$isa" "$ident" "${repeated[@]}"
   else
-    BALANCE_ID_ISA="$isa" run "identification-$isa" "$bin" "${repeated[@]}" \
+    BALANCE_ID_ISA="$isa" run "identification-$isa" "$ident" "${repeated[@]}" \
       --benchmark_filter='Cr10|LagProductSums$|LagProductSumsNaive|Mvar'
   fi
 done
@@ -83,7 +83,7 @@ taskset -c "$CORE" "$PYTHON" bench/identification/numpy_cr.py > "$TMP/numpy.json
 
 # The hot loops outside identification, repeated like identification.
 hot() {  # hot <name> <binary> <filter>
-  [ -x "$2" ] || { echo "skipping $1: $2 not built" >&2; return 0; }
+  [ -x "$2" ] || { skip "$1: $2 not built"; return 0; }
   run "hot-$1" "$2" "${repeated[@]}" --benchmark_filter="$3"
 }
 hot recovery "$BUILD/bench/recovery/bench_recovery" 'FitAndSummarizeSubject/method:2/start:0|Baseline_MatMul256'
@@ -101,23 +101,27 @@ if [ -x "$server_bench" ]; then
       > "$TMP/server-${names[$i]}.txt"
   done
 else
-  echo "skipping the service latencies: $server_bench not built" >&2
+  skip "the service latencies: $server_bench not built"
 fi
 if [ -x "$BUILD/server/balance-id-server" ] && command -v wrk >/dev/null; then
   echo "running run_wrk.sh" >&2
   note_load wrk
   bench/server/run_wrk.sh "$BUILD" 0 > "$TMP/wrk.txt" 2>&1
+else
+  skip "REST throughput (run_wrk.sh): $BUILD/server/balance-id-server or wrk missing"
 fi
 if [ -x "$BUILD/server/balance-id-server" ] && [ -x "$BUILD/clients/balance-id" ] &&
    [ -x "$BUILD/bench/clients/bench_clients_make_cohort" ]; then
   echo "running cohort_throughput.sh" >&2
   note_load cohort
   bench/clients/cohort_throughput.sh "$BUILD" "${COHORT_SUBJECTS:-1000}" > "$TMP/cohort.txt"
+else
+  skip "cohort (cohort_throughput.sh): balance-id-server, balance-id or bench_clients_make_cohort not built"
 fi
 
 while IFS= read -r bin; do
   case "$(basename "$bin")" in
-    bench_identification*|bench_recovery|bench_delay_roots|bench_control_simulator) continue ;;
+    bench_identification|bench_recovery|bench_delay_roots|bench_control_simulator) continue ;;
   esac
   # Google Benchmark binaries only (not through `grep -q`: with pipefail
   # its early exit can fail the pipe when ldd gets SIGPIPE).
