@@ -26,6 +26,7 @@ struct RequestState {
   std::string method = "other";
   std::string code = "OK";
   std::string cache;
+  bool stop_reading = false;  // answered before the body was read
 };
 thread_local RequestState t_state;
 
@@ -72,14 +73,20 @@ Status UnsupportedMediaType(const std::string& expected) {
 
 // A response sent from the pre-routing handler goes out before httplib reads
 // the body; on a kept-alive connection the unread body would then be parsed
-// as the next request (request smuggling behind a proxy). So such a
-// connection stops reading (shutdown(SHUT_RD): the next read is EOF) and
-// closes after the answer.
-void CloseAfterResponse(const httplib::Request& req, httplib::Response& res) {
-  res.set_header("Connection", "close");
+// as the next request (request smuggling behind a proxy). So once that
+// response is written (the logger runs after the write) the connection
+// stops reading: shutdown(SHUT_RD) makes the next read EOF and httplib
+// closes it. Not before the write: httplib 0.11 checks that the socket is
+// readable-alive (MSG_PEEK) before it writes.
+void StopReading(const httplib::Request& req) {
   const int fd =
       FindConnectedSocket(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
   if (fd >= 0) ::shutdown(fd, SHUT_RD);
+}
+
+void CloseAfterResponse(httplib::Response& res) {
+  res.set_header("Connection", "close");
+  t_state.stop_reading = true;
 }
 
 bool HasBody(const httplib::Request& req) {
@@ -380,14 +387,14 @@ void RestTransport::RegisterRoutes() {
       res.set_header("WWW-Authenticate", "Bearer");
       SendError(Status(Code::kUnauthenticated, "missing or invalid bearer token"),
                 res);
-      if (HasBody(req)) CloseAfterResponse(req, res);
+      if (HasBody(req)) CloseAfterResponse(res);
       return httplib::Server::HandlerResponse::Handled;
     }
     Status refusal;
     if (const int http = CheckBodyFraming(req, ctx->service->FindRestRoute(req.method, req.path),
                                           ctx->service->limits().max_request_bytes, &refusal)) {
       SendError(refusal, res, http);
-      CloseAfterResponse(req, res);
+      CloseAfterResponse(res);
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
@@ -409,6 +416,7 @@ void RestTransport::RegisterRoutes() {
     ctx->access_log->Write("rest", req.method + " " + t_state.method, res.status,
                            t_state.code, seconds, req.body.size(),
                            res.body.size(), t_state.cache, t_state.request_id);
+    if (t_state.stop_reading) StopReading(req);
   });
 
   // Errors httplib raises itself (404, 405, 413, 400) get the same JSON body.

@@ -110,9 +110,11 @@ TEST_F(BadInputCorpus, MessageCasesOnBothTransports) {
       EXPECT_EQ(static_cast<int>(gs.error_code()), static_cast<int>(c.code))
           << gs.error_message();
       const auto gv = GrpcFieldViolations(gs);
-      ASSERT_FALSE(gv.empty()) << gs.error_message();
-      EXPECT_EQ(gv[0].first, c.field) << gv[0].second;
-      EXPECT_NE(gv[0].second.find(c.rule), std::string::npos) << gv[0].second;
+      EXPECT_FALSE(gv.empty()) << gs.error_message();
+      if (!gv.empty()) {
+        EXPECT_EQ(gv[0].first, c.field) << gv[0].second;
+        EXPECT_NE(gv[0].second.find(c.rule), std::string::npos) << gv[0].second;
+      }
 
       auto rest = server_->Rest();
       auto json = rest->Post(RouteOf(c.method), server::EncodeJson(*request), "application/json");
@@ -141,7 +143,7 @@ TEST_F(BadInputCorpus, RestBodyCases) {
       SCOPED_TRACE(c.name);
       auto rest = server_->Rest();
       auto res = c.content_type.empty()
-                     ? rest->Post(c.route, httplib::Headers{}, c.body, nullptr)
+                     ? rest->Post(c.route, httplib::Headers{}, c.body, "")
                      : rest->Post(c.route, c.body, c.content_type.c_str());
       ASSERT_TRUE(res);
       ExpectRestError(res->status, res->body, c.http, c.status, c.field, c.rule);
