@@ -91,7 +91,7 @@ std::shared_ptr<grpc::Channel>* BadInputCorpus::channel_ = nullptr;
 
 // Resident memory after the whole corpus, over the same after a first
 // pass, in KiB: a leak per case shows as growth between passes. Measured:
-// 85 MiB of growth in the second pass of the message cases (glibc keeps
+// 80 to 85 MiB of growth in the second pass of the message cases (glibc keeps
 // freed arena memory; not yet told apart from a leak), so the bound is
 // 128 MiB: it catches a leak of the size of a case's request per case.
 constexpr long kMaxGrowthKiB = 128 * 1024;
