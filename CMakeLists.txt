@@ -11,16 +11,15 @@ find_program(BALANCE_ID_CCACHE ccache)
 if(BALANCE_ID_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${BALANCE_ID_CCACHE})
 endif()
-# Build time. Most of a cold build is parsing and instantiating the same
-# Eigen, gtest, protobuf and gRPC templates in every translation unit, so each
-# target compiles its sources as a few unity translation units (a file that
-# cannot share one sets SKIP_UNITY_BUILD_INCLUSION). Test code is built with
-# -O1 (the libraries it exercises keep the build type's flags).
-option(BALANCE_ID_UNITY_BUILD "Compile each target as a few unity translation units" ON)
-if(BALANCE_ID_UNITY_BUILD)
-  set(CMAKE_UNITY_BUILD ON)
-  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
-endif()
+# Build time (docs/build.md). Outside core/, most of a cold build is
+# parsing and instantiating the same gtest, protobuf, gRPC and Eigen
+# templates in every translation unit, so those targets compile their
+# sources as unity translation units. core/ is optimized numerics whose time
+# goes to code generation, which a unity build does not share, so its files
+# stay separate and compile in parallel. Test code is built with -O1 (the
+# libraries it exercises keep the build type's flags).
+option(BALANCE_ID_UNITY_BUILD "Compile targets outside core/ as unity translation units" ON)
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -67,6 +66,7 @@ function(bid_add_module_dirs dir)
 endfunction()
 
 add_subdirectory(core)
+set(CMAKE_UNITY_BUILD ${BALANCE_ID_UNITY_BUILD})
 foreach(part proto storage server clients)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})

@@ -49,7 +49,9 @@ add_custom_command(
 add_library(bid_proto STATIC ${gen_srcs} ${grpc_srcs})
 target_include_directories(bid_proto PUBLIC ${gen_dir})
 target_link_libraries(bid_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-set_target_properties(bid_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# protoc gives every generated file the same file-scope tables (schemas,
+# file_default_instances), so they cannot share a unity translation unit.
+set_target_properties(bid_proto PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD OFF)
 # Generated code is not ours to lint.
 target_compile_options(bid_proto PRIVATE -w)
 add_custom_target(bid_protoset DEPENDS ${BID_PROTOSET})

@@ -41,23 +41,23 @@ TEST(ComputeDecayRateGrid, EqualsPointwiseColdSolves) {
 TEST(ComputeDecayRateGrid, StopsBetweenRowsWhenAsked) {
   const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(9, 0.0, 14.0);
   const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(7, 0.0, 8.0);
-  const DecayRateGrid full = ComputeDecayRateGrid(kPlant, p, d);
+  const DecayRateGrid full = ComputeDecayRateGrid(kTestPlant, p, d);
   EXPECT_FALSE(full.stopped);
   DecayRateGridOptions options;
   int polls = 0;
   options.should_stop = [&polls] { return ++polls > 3; };
-  const DecayRateGrid part = ComputeDecayRateGrid(kPlant, p, d, options);
+  const DecayRateGrid part = ComputeDecayRateGrid(kTestPlant, p, d, options);
   EXPECT_TRUE(part.stopped);
   EXPECT_EQ(polls, 4);
   EXPECT_EQ(part.gamma1.topRows(3), full.gamma1.topRows(3));
   EXPECT_TRUE(part.gamma1.bottomRows(4).array().isNaN().all());
   options.should_stop = [] { return false; };
-  const DecayRateGrid unstopped = ComputeDecayRateGrid(kPlant, p, d, options);
+  const DecayRateGrid unstopped = ComputeDecayRateGrid(kTestPlant, p, d, options);
   EXPECT_FALSE(unstopped.stopped);
   EXPECT_EQ(unstopped.gamma1, full.gamma1);
   options.threads = 2;
   options.should_stop = [] { return true; };
-  const DecayRateGrid none = ComputeDecayRateGrid(kPlant, p, d, options);
+  const DecayRateGrid none = ComputeDecayRateGrid(kTestPlant, p, d, options);
   EXPECT_TRUE(none.stopped);
   EXPECT_TRUE(none.gamma1.array().isNaN().all());
 }
