@@ -43,6 +43,10 @@ add_library(bid_clients STATIC
   cli/output.cc
   cli/recording_flags.cc
   ${bid_client_commands})
+# httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers that
+# a later file of a shared unity translation unit includes.
+set_source_files_properties(transport/rest_client.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 target_include_directories(bid_clients PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bid_clients PUBLIC bid_proto gRPC::grpc++ CLI11::CLI11
   PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)

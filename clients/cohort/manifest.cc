@@ -39,7 +39,7 @@ std::vector<std::string> SplitCsv(std::string_view line) {
   return fields;
 }
 
-double PositiveNumber(const std::string& text, const std::string& source, size_t line,
+double PositiveManifestNumber(const std::string& text, const std::string& source, size_t line,
                       const std::string& column) {
   if (text.empty()) return 0.0;
   double value = 0.0;
@@ -113,8 +113,8 @@ std::vector<CohortSubject> ReadManifest(const std::string& path) {
       from = semi + 1;
     }
     if (subject.files.empty()) FailAt(path, line_number, "trials", "names no file");
-    subject.body_mass_kg = PositiveNumber(field("body_mass_kg"), path, line_number, "body_mass_kg");
-    subject.body_height_m = PositiveNumber(field("body_height_m"), path, line_number, "body_height_m");
+    subject.body_mass_kg = PositiveManifestNumber(field("body_mass_kg"), path, line_number, "body_mass_kg");
+    subject.body_height_m = PositiveManifestNumber(field("body_height_m"), path, line_number, "body_height_m");
     subject.condition = field("condition");
     subjects.push_back(std::move(subject));
   }

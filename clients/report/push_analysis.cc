@@ -32,7 +32,7 @@ void SetGrid(const v1::AnalyzeDelayStabilityResponse& outline, v1::AnalyzeDelayS
   grid->set_d_count(kChartGridD);
 }
 
-std::string Cell(const std::string& v, bool num = true) {
+std::string PushCell(const std::string& v, bool num = true) {
   return std::string(num ? "<td class=\"n\">" : "<td>") + Escape(v) + "</td>";
 }
 
@@ -88,34 +88,34 @@ std::string RenderPushSection(const PushAnalysis& push) {
     const v1::TrialFit& f = fit.fits(i);
     const std::string file = i < static_cast<int>(push.sources.size()) ? push.sources[i] : "";
     const std::string gamma = i < st.point_roots_size() ? FormatNumber(st.point_roots(i).gamma1_per_s()) : "\u2013";
-    h += "<tr>" + Cell(std::to_string(i + 1), false) + Cell(file, false) +
-         Cell(Direction(i < static_cast<int>(push.directions.size()) ? push.directions[i]
+    h += "<tr>" + PushCell(std::to_string(i + 1), false) + PushCell(file, false) +
+         PushCell(Direction(i < static_cast<int>(push.directions.size()) ? push.directions[i]
                                                                    : v1::PUSH_DIRECTION_UNSPECIFIED),
               false) +
-         Cell(FormatNumber(f.tau_s())) + Cell(FormatNumber(f.p_per_s2())) + Cell(FormatNumber(f.d_per_s())) +
-         Cell(FormatNumber(f.r_squared(), 4)) + Cell(gamma) + Cell(f.outside_stable_region() ? "no" : "yes", false) +
+         PushCell(FormatNumber(f.tau_s())) + PushCell(FormatNumber(f.p_per_s2())) + PushCell(FormatNumber(f.d_per_s())) +
+         PushCell(FormatNumber(f.r_squared(), 4)) + PushCell(gamma) + PushCell(f.outside_stable_region() ? "no" : "yes", false) +
          "</tr>\n";
   }
   h += "</table>\n<table>\n<tr><th>quantity</th><th>value</th><th>note</th></tr>\n";
-  h += "<tr>" + Cell("mean delay \u03c4", false) + Cell(MeanSd(s.tau_s())) + Cell("mean \u00b1 SD (s)", false) + "</tr>\n";
-  h += "<tr>" + Cell("mean gains (p\u0304, d\u0304)", false) +
-       Cell(FormatNumber(s.p_per_s2().mean()) + ", " + FormatNumber(s.d_per_s().mean())) +
-       Cell("SD " + FormatNumber(s.p_per_s2().sd(), 2) + ", " + FormatNumber(s.d_per_s().sd(), 2), false) + "</tr>\n";
-  h += "<tr>" + Cell("fastest decay (p*, d*)", false) +
-       Cell(FormatNumber(st.fastest().point().p_per_s2()) + ", " + FormatNumber(st.fastest().point().d_per_s())) +
-       Cell("\u03b3* = " + FormatNumber(st.fastest().gamma_per_s()) + " 1/s (triple real root)", false) + "</tr>\n";
-  h += "<tr>" + Cell("closest on the node\u2013spiral line (p\u0302, d\u0302)", false) +
-       Cell(FormatNumber(st.closest().point().p_per_s2()) + ", " + FormatNumber(st.closest().point().d_per_s())) +
-       Cell("\u03b3\u2081 = " + FormatNumber(st.closest().gamma_per_s()) + " 1/s, " +
+  h += "<tr>" + PushCell("mean delay \u03c4", false) + PushCell(MeanSd(s.tau_s())) + PushCell("mean \u00b1 SD (s)", false) + "</tr>\n";
+  h += "<tr>" + PushCell("mean gains (p\u0304, d\u0304)", false) +
+       PushCell(FormatNumber(s.p_per_s2().mean()) + ", " + FormatNumber(s.d_per_s().mean())) +
+       PushCell("SD " + FormatNumber(s.p_per_s2().sd(), 2) + ", " + FormatNumber(s.d_per_s().sd(), 2), false) + "</tr>\n";
+  h += "<tr>" + PushCell("fastest decay (p*, d*)", false) +
+       PushCell(FormatNumber(st.fastest().point().p_per_s2()) + ", " + FormatNumber(st.fastest().point().d_per_s())) +
+       PushCell("\u03b3* = " + FormatNumber(st.fastest().gamma_per_s()) + " 1/s (triple real root)", false) + "</tr>\n";
+  h += "<tr>" + PushCell("closest on the node\u2013spiral line (p\u0302, d\u0302)", false) +
+       PushCell(FormatNumber(st.closest().point().p_per_s2()) + ", " + FormatNumber(st.closest().point().d_per_s())) +
+       PushCell("\u03b3\u2081 = " + FormatNumber(st.closest().gamma_per_s()) + " 1/s, " +
                 (st.closest().branch() == v1::SEPARATION_BRANCH_UPPER ? "upper" : "lower") + " branch",
             false) +
        "</tr>\n";
-  h += "<tr>" + Cell("H1: mean vs (p\u0302, d\u0302)", false) +
-       Cell(FormatNumber(s.h1_p_value_p(), 3) + ", " + FormatNumber(s.h1_p_value_d(), 3)) +
-       Cell("two-sided p-values for p, d", false) + "</tr>\n";
-  h += "<tr>" + Cell("H2: mean vs (p*, d*)", false) +
-       Cell(FormatNumber(s.h2_p_value_p(), 3) + ", " + FormatNumber(s.h2_p_value_d(), 3)) +
-       Cell("two-sided p-values for p, d", false) + "</tr>\n</table>\n";
+  h += "<tr>" + PushCell("H1: mean vs (p\u0302, d\u0302)", false) +
+       PushCell(FormatNumber(s.h1_p_value_p(), 3) + ", " + FormatNumber(s.h1_p_value_d(), 3)) +
+       PushCell("two-sided p-values for p, d", false) + "</tr>\n";
+  h += "<tr>" + PushCell("H2: mean vs (p*, d*)", false) +
+       PushCell(FormatNumber(s.h2_p_value_p(), 3) + ", " + FormatNumber(s.h2_p_value_d(), 3)) +
+       PushCell("two-sided p-values for p, d", false) + "</tr>\n</table>\n";
   h += "<div class=\"fig\">" + st.svg() + "</div>\n";
   for (const std::string& w : fit.metadata().warnings()) h += "<p class=\"note\">" + Escape(w) + "</p>\n";
   return h;

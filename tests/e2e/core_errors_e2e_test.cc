@@ -13,21 +13,13 @@
 #include "server/service/qualified_call.h"
 #include "tests/e2e/both_transports_fixture.h"
 #include "tests/e2e/strategy_requests.h"
+#include "tests/e2e/matrix_message.h"
 
 namespace balance::e2e {
 namespace {
 
 using Stub = balance::v1::BalanceService::Stub;
 
-balance::v1::Matrix Msg(const Eigen::MatrixXd& m) {
-  balance::v1::Matrix out;
-  out.set_rows(static_cast<uint32_t>(m.rows()));
-  out.set_cols(static_cast<uint32_t>(m.cols()));
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out.add_data(m(i, j));
-  }
-  return out;
-}
 
 class CoreErrorsE2e : public BothTransportsTest {
  protected:
@@ -74,7 +66,7 @@ TEST_F(CoreErrorsE2e, IdentifySystemIllConditionedHNamesTheMeasurementMatrix) {
       rotation * Eigen::Vector2d(1.0, 1e-13).asDiagonal() * rotation.transpose();
   ASSERT_GT(std::abs(H.determinant()), 0.0);
   auto r = Identify(0.5 * Eigen::Matrix2d::Identity());
-  *r.mutable_measurement_matrix() = Msg(H);
+  *r.mutable_measurement_matrix() = ToMatrixMessage(H);
   ExpectCoreError(&Stub::IdentifySystem, "/v1:identifySystem", r, "measurement_matrix",
                   "must be invertible (sigma_min / sigma_max > 1e-12); the method needs as "
                   "many independent measurements as states");
@@ -98,10 +90,10 @@ TEST_F(CoreErrorsE2e, IdentifySystemShortTrialAndBodyNameTheirFields) {
 TEST_F(CoreErrorsE2e, DesignLqrNamesTheMatrixTheRiccatiEquationRejects) {
   // x1' = x1 is unstable and B = [0; 1] cannot reach it.
   balance::v1::DesignLqrRequest r;
-  *r.mutable_state_matrix() = Msg(Eigen::Vector2d(1.0, -1.0).asDiagonal().toDenseMatrix());
-  *r.mutable_input_matrix() = Msg(Eigen::Vector2d(0.0, 1.0));
-  *r.mutable_state_weight() = Msg(Eigen::Matrix2d::Identity());
-  *r.mutable_input_weight() = Msg(Eigen::MatrixXd::Identity(1, 1));
+  *r.mutable_state_matrix() = ToMatrixMessage(Eigen::Vector2d(1.0, -1.0).asDiagonal().toDenseMatrix());
+  *r.mutable_input_matrix() = ToMatrixMessage(Eigen::Vector2d(0.0, 1.0));
+  *r.mutable_state_weight() = ToMatrixMessage(Eigen::Matrix2d::Identity());
+  *r.mutable_input_weight() = ToMatrixMessage(Eigen::MatrixXd::Identity(1, 1));
   ExpectCoreError(&Stub::DesignLqr, "/v1:designLqr", r, "input_matrix",
                   "must make (A, B) stabilizable (PBH rank test failed for a mode in the "
                   "closed right half-plane)");
@@ -109,12 +101,12 @@ TEST_F(CoreErrorsE2e, DesignLqrNamesTheMatrixTheRiccatiEquationRejects) {
   auto asymmetric = r;
   Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
   Q(0, 1) = 0.5;
-  *asymmetric.mutable_state_weight() = Msg(Q);
+  *asymmetric.mutable_state_weight() = ToMatrixMessage(Q);
   ExpectCoreError(&Stub::DesignLqr, "/v1:designLqr", asymmetric, "state_weight",
                   "must be symmetric");
 
   auto mis_sized = r;  // R must be n_u x n_u
-  *mis_sized.mutable_input_weight() = Msg(Eigen::Matrix2d::Identity());
+  *mis_sized.mutable_input_weight() = ToMatrixMessage(Eigen::Matrix2d::Identity());
   ExpectCoreError(&Stub::DesignLqr, "/v1:designLqr", mis_sized, "input_weight",
                   "must be n_u x n_u (n_u = columns of B)");
 }
@@ -131,7 +123,7 @@ TEST_F(CoreErrorsE2e, SimulateTrialsNamesTheModelField) {
   balance::v1::SimulateTrialsRequest pendulum;
   pendulum.set_trial_count(1);
   pendulum.set_samples_per_trial(100);
-  *pendulum.mutable_pendulum()->mutable_gain() = Msg(Eigen::MatrixXd::Ones(3, 4));
+  *pendulum.mutable_pendulum()->mutable_gain() = ToMatrixMessage(Eigen::MatrixXd::Ones(3, 4));
   ExpectCoreError(&Stub::SimulateTrials, "/v1:simulateTrials", pendulum, "pendulum.gain",
                   "must be 2 x 4");
   pendulum.mutable_pendulum()->clear_gain();
@@ -211,18 +203,18 @@ TEST_F(CoreErrorsE2e, AnalyzeStrategiesNamesWeightsEstimatorAndBody) {
   auto* e = est.mutable_estimator();
   Eigen::MatrixXd C(2, 4);
   C << 1, 0, 0, 0, 0, 1, 0, 0;
-  *e->mutable_output_matrix() = Msg(C);
+  *e->mutable_output_matrix() = ToMatrixMessage(C);
   Eigen::Matrix4d W = Eigen::Matrix4d::Zero();
   W.bottomRightCorner<2, 2>() << 0.5, 0.1, 0.2, 2.0;  // W(2,3) != W(3,2)
-  *e->mutable_process_noise_psd() = Msg(W);
-  *e->mutable_sensor_noise_psd() = Msg(1e-3 * Eigen::Matrix2d::Identity());
+  *e->mutable_process_noise_psd() = ToMatrixMessage(W);
+  *e->mutable_sensor_noise_psd() = ToMatrixMessage(1e-3 * Eigen::Matrix2d::Identity());
   ExpectCoreError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", est,
                   "estimator.process_noise_psd", "must be symmetric");
 
   W(3, 2) = 0.1;  // symmetric again
-  *e->mutable_process_noise_psd() = Msg(W);
+  *e->mutable_process_noise_psd() = ToMatrixMessage(W);
   C << 0, 0, 1, 0, 0, 0, 0, 1;  // rates only: the angles are unobservable
-  *e->mutable_output_matrix() = Msg(C);
+  *e->mutable_output_matrix() = ToMatrixMessage(C);
   ExpectCoreError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", est,
                   "estimator.output_matrix",
                   "must make (A, C) detectable (PBH rank test of the dual Riccati equation "
@@ -236,8 +228,8 @@ TEST_F(CoreErrorsE2e, AnalyzeStrategiesNamesWeightsEstimatorAndBody) {
   A_m(0, 3) = 0.5;
   Eigen::MatrixXd B_m = Eigen::MatrixXd::Zero(6, 3);
   B_m.bottomRows(3).setIdentity();
-  *torques.mutable_body_model()->mutable_state_matrix() = Msg(A_m);
-  *torques.mutable_body_model()->mutable_input_matrix() = Msg(B_m);
+  *torques.mutable_body_model()->mutable_state_matrix() = ToMatrixMessage(A_m);
+  *torques.mutable_body_model()->mutable_input_matrix() = ToMatrixMessage(B_m);
   ExpectCoreError(&Stub::AnalyzeStrategies, "/v1:analyzeStrategies", torques,
                   "body_model.state_matrix",
                   "upper half must be [0 I]: x_m = [angles; rates] (eq. 11)");

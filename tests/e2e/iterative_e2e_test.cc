@@ -32,7 +32,7 @@ struct NoisyDip {
 
 // The paper's 5 trials x 9000 samples of case 1 at sigma_e = 0.01,
 // sigma_v = 0.005: the cell where CR(10) is worst.
-const NoisyDip& Dip() {
+const NoisyDip& NoisyDipRecording() {
   static const NoisyDip d = [] {
     NoisyDip n;
     control::DipSimulationOptions o;
@@ -67,7 +67,7 @@ const NoisyDip& Dip() {
 class IterativeE2e : public BothTransportsTest {};
 
 TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLarge) {
-  const NoisyDip& d = Dip();
+  const NoisyDip& d = NoisyDipRecording();
   IdentifySystemRequest ml = d.request;
   ml.set_estimator(balance::v1::ESTIMATOR_ML);
   const IdentifySystemResponse out = Both(&Stub::IdentifySystem, kIdentifyRoute, ml);
@@ -120,7 +120,7 @@ TEST_F(IterativeE2e, MaximumLikelihoodIsTheCoresEstimateAndBeatsCrWhereNoiseIsLa
 }
 
 TEST_F(IterativeE2e, GmmIsTheCoresEstimate) {
-  const NoisyDip& d = Dip();
+  const NoisyDip& d = NoisyDipRecording();
   IdentifySystemRequest gmm = d.request;
   gmm.set_estimator(balance::v1::ESTIMATOR_GMM);
   gmm.set_jackknife(true);
@@ -134,7 +134,7 @@ TEST_F(IterativeE2e, GmmIsTheCoresEstimate) {
 }
 
 TEST_F(IterativeE2e, OptionsTheIterativeEstimatorsDoNotTakeNameTheirField) {
-  IdentifySystemRequest r = Dip().request;
+  IdentifySystemRequest r = NoisyDipRecording().request;
   r.set_estimator(balance::v1::ESTIMATOR_ML);
   r.set_auto_lag(true);
   ExpectFieldError(&Stub::IdentifySystem, kIdentifyRoute, r, "auto_lag");

@@ -140,9 +140,9 @@ TEST_F(ServiceTableE2e, NdjsonLineNumbersCountBlankLines) {
 }
 
 // A raw HTTP/1.1 connection, so the test controls when each byte is sent.
-class RawConnection {
+class RawHttpConnection {
  public:
-  explicit RawConnection(int port) {
+  explicit RawHttpConnection(int port) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
@@ -150,7 +150,7 @@ class RawConnection {
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
   }
-  ~RawConnection() { Close(); }
+  ~RawHttpConnection() { Close(); }
   bool connected() const { return connected_; }
   bool Send(const std::string& bytes) {
     return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) ==
@@ -193,7 +193,7 @@ TEST_F(ServiceTableE2e, NdjsonResultsStreamBeforeTheBodyEnds) {
   *second.mutable_identify_system() = SmallIdentify(3);
   const std::string line1 = server::EncodeJson(first) + "\n";
   const std::string line2 = server::EncodeJson(second) + "\n";
-  RawConnection c(server_->rest_port());
+  RawHttpConnection c(server_->rest_port());
   ASSERT_TRUE(c.connected());
   ASSERT_TRUE(c.Send("POST /v1:scoreCohort HTTP/1.1\r\nHost: localhost\r\n"
                      "Content-Type: application/x-ndjson\r\nContent-Length: " +

@@ -23,6 +23,7 @@
 #include "tests/e2e/test_server.h"
 #include "tests/strategy/three_link_body.h"
 #include "core/common/angles.h"
+#include "tests/e2e/matrix_message.h"
 
 namespace balance::e2e {
 namespace {
@@ -36,11 +37,6 @@ Eigen::MatrixXd Mat(const balance::v1::Matrix& m) {
   return Eigen::Map<const RowMatrix>(m.data().data(), m.rows(), m.cols());
 }
 
-balance::v1::Matrix Msg(const Eigen::MatrixXd& e) {
-  balance::v1::Matrix m;
-  server::FromEigen(e, &m);
-  return m;
-}
 
 // Strategy basis b of eq. (4), typed from the paper (not taken from core).
 Eigen::Matrix<double, 3, 2> PaperBasis() {
@@ -72,8 +68,8 @@ balance::v1::AnalyzeStrategiesRequest Analysis(double mu, double sigma, double d
 balance::v1::AnalyzeStrategiesRequest WithTorques(balance::v1::AnalyzeStrategiesRequest r) {
   const balance::strategy::ThreeLinkModel body = MakeBody();
   r.set_include_joint_torques(true);
-  *r.mutable_body_model()->mutable_state_matrix() = Msg(body.A_m);
-  *r.mutable_body_model()->mutable_input_matrix() = Msg(body.B_m);
+  *r.mutable_body_model()->mutable_state_matrix() = ToMatrixMessage(body.A_m);
+  *r.mutable_body_model()->mutable_input_matrix() = ToMatrixMessage(body.B_m);
   return r;
 }
 
@@ -86,9 +82,9 @@ balance::v1::KalmanEstimatorRequest Sensors() {
   W.bottomRightCorner<2, 2>() << 0.5, 0.1, 0.1, 2.0;
   const Eigen::Matrix3d V = Eigen::Vector3d(1e-4, 2e-4, 1e-3).asDiagonal();
   balance::v1::KalmanEstimatorRequest e;
-  *e.mutable_output_matrix() = Msg(C);
-  *e.mutable_process_noise_psd() = Msg(W);
-  *e.mutable_sensor_noise_psd() = Msg(V);
+  *e.mutable_output_matrix() = ToMatrixMessage(C);
+  *e.mutable_process_noise_psd() = ToMatrixMessage(W);
+  *e.mutable_sensor_noise_psd() = ToMatrixMessage(V);
   return e;
 }
 
@@ -246,11 +242,11 @@ TEST_F(StrategyE2e, KalmanEstimatorSolvesTheFilterRiccatiEquation) {
   // changes only the first block of estimator_input_matrix to B - L D.
   const double alpha = 4.0;
   auto scaled = request;
-  *scaled.mutable_estimator()->mutable_process_noise_psd() = Msg(alpha * W);
-  *scaled.mutable_estimator()->mutable_sensor_noise_psd() = Msg(alpha * V);
+  *scaled.mutable_estimator()->mutable_process_noise_psd() = ToMatrixMessage(alpha * W);
+  *scaled.mutable_estimator()->mutable_sensor_noise_psd() = ToMatrixMessage(alpha * V);
   Eigen::MatrixXd D(3, 2);
   D << 0.0, 0.0, 0.0, 0.0, 0.3, -0.2;
-  *scaled.mutable_estimator()->mutable_feedthrough_matrix() = Msg(D);
+  *scaled.mutable_estimator()->mutable_feedthrough_matrix() = ToMatrixMessage(D);
   const auto s = Both(&Stub::AnalyzeStrategies, kAnalyze, scaled).estimator();
   EXPECT_LT((Mat(s.covariance()) - alpha * P).norm(), 1e-9 * alpha * P.norm());
   EXPECT_LT((Mat(s.gain()) - L).norm(), 1e-9 * L.norm());
@@ -274,11 +270,11 @@ TEST_F(StrategyE2e, KalmanEstimatorWithSensorDynamicsUsesTheAugmentedModel) {
   W.block<2, 2>(2, 2) << 0.5, 0.1, 0.1, 2.0;
   const Eigen::MatrixXd V = Eigen::Vector2d(1e-4, 2e-4).asDiagonal();
   auto* e = request.mutable_estimator();
-  *e->mutable_sensor_dynamics()->mutable_state_matrix() = Msg(A_s);
-  *e->mutable_sensor_dynamics()->mutable_input_matrix() = Msg(B_s);
-  *e->mutable_sensor_dynamics()->mutable_output_matrix() = Msg(C_s);
-  *e->mutable_process_noise_psd() = Msg(W);
-  *e->mutable_sensor_noise_psd() = Msg(V);
+  *e->mutable_sensor_dynamics()->mutable_state_matrix() = ToMatrixMessage(A_s);
+  *e->mutable_sensor_dynamics()->mutable_input_matrix() = ToMatrixMessage(B_s);
+  *e->mutable_sensor_dynamics()->mutable_output_matrix() = ToMatrixMessage(C_s);
+  *e->mutable_process_noise_psd() = ToMatrixMessage(W);
+  *e->mutable_sensor_noise_psd() = ToMatrixMessage(V);
   const auto out = Both(&Stub::AnalyzeStrategies, kAnalyze, request).estimator();
   const Eigen::MatrixXd A = Mat(out.state_matrix()), B = Mat(out.input_matrix());
   ASSERT_EQ(A.rows(), 6);
@@ -303,10 +299,10 @@ TEST_F(StrategyE2e, KalmanEstimatorWithSensorDynamicsUsesTheAugmentedModel) {
   EXPECT_LT((A - L * C).eigenvalues().real().maxCoeff(), 0.0);
 
   auto both = request;
-  *both.mutable_estimator()->mutable_output_matrix() = Msg(Eigen::MatrixXd::Identity(4, 4));
+  *both.mutable_estimator()->mutable_output_matrix() = ToMatrixMessage(Eigen::MatrixXd::Identity(4, 4));
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, both, "estimator.output_matrix");
   auto small_w = request;
-  *small_w.mutable_estimator()->mutable_process_noise_psd() = Msg(Eigen::MatrixXd::Identity(4, 4));
+  *small_w.mutable_estimator()->mutable_process_noise_psd() = ToMatrixMessage(Eigen::MatrixXd::Identity(4, 4));
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, small_w, "estimator.process_noise_psd");
 }
 
@@ -477,7 +473,7 @@ TEST_F(StrategyE2e, DefaultsSpelledOutHitTheSameCacheEntry) {
     ASSERT_TRUE(stub_->AnalyzeStrategies(&ctx, est, &a).ok());
   }
   EXPECT_EQ(a.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
-  *est.mutable_estimator()->mutable_feedthrough_matrix() = Msg(Eigen::MatrixXd::Zero(3, 2));
+  *est.mutable_estimator()->mutable_feedthrough_matrix() = ToMatrixMessage(Eigen::MatrixXd::Zero(3, 2));
   {
     grpc::ClientContext ctx;
     ASSERT_TRUE(stub_->AnalyzeStrategies(&ctx, est, &b).ok());
@@ -500,7 +496,7 @@ TEST_F(StrategyE2e, AnalyzeStrategiesTorqueAndEstimatorErrorsNameTheField) {
   auto singular = good;  // B_m2 with a zero row (hip torque acts on nothing)
   Eigen::MatrixXd B = Mat(good.body_model().input_matrix());
   B.row(5).setZero();
-  *singular.mutable_body_model()->mutable_input_matrix() = Msg(B);
+  *singular.mutable_body_model()->mutable_input_matrix() = ToMatrixMessage(B);
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, singular, "body_model.input_matrix");
   auto wrong_shape = good;
   wrong_shape.mutable_body_model()->mutable_state_matrix()->set_rows(5);
@@ -516,19 +512,19 @@ TEST_F(StrategyE2e, AnalyzeStrategiesTorqueAndEstimatorErrorsNameTheField) {
   indefinite_v.mutable_estimator()->mutable_sensor_noise_psd()->set_data(0, -1e-4);
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, indefinite_v, "estimator.sensor_noise_psd");
   auto wrong_v = est;  // p x p with p = 3 sensors
-  *wrong_v.mutable_estimator()->mutable_sensor_noise_psd() = Msg(Eigen::Matrix2d::Identity());
+  *wrong_v.mutable_estimator()->mutable_sensor_noise_psd() = ToMatrixMessage(Eigen::Matrix2d::Identity());
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, wrong_v, "estimator.sensor_noise_psd");
   auto wrong_c = est;
-  *wrong_c.mutable_estimator()->mutable_output_matrix() = Msg(Eigen::Matrix3d::Identity());
+  *wrong_c.mutable_estimator()->mutable_output_matrix() = ToMatrixMessage(Eigen::Matrix3d::Identity());
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, wrong_c, "estimator.output_matrix");
   auto rates_only = est;  // angles unobservable from rate sensors
   Eigen::MatrixXd C(2, 4);
   C << 0, 0, 1, 0, 0, 0, 0, 1;
-  *rates_only.mutable_estimator()->mutable_output_matrix() = Msg(C);
-  *rates_only.mutable_estimator()->mutable_sensor_noise_psd() = Msg(Eigen::Matrix2d::Identity());
+  *rates_only.mutable_estimator()->mutable_output_matrix() = ToMatrixMessage(C);
+  *rates_only.mutable_estimator()->mutable_sensor_noise_psd() = ToMatrixMessage(Eigen::Matrix2d::Identity());
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, rates_only, "estimator.output_matrix");
   auto no_noise = est;  // W = 0: no stabilizing filter on the double integrator
-  *no_noise.mutable_estimator()->mutable_process_noise_psd() = Msg(Eigen::Matrix4d::Zero());
+  *no_noise.mutable_estimator()->mutable_process_noise_psd() = ToMatrixMessage(Eigen::Matrix4d::Zero());
   ExpectFieldError(&Stub::AnalyzeStrategies, kAnalyze, no_noise, "estimator.process_noise_psd");
   auto nan_w = est;
   nan_w.mutable_estimator()->mutable_process_noise_psd()->set_data(15, std::nan(""));
