@@ -76,7 +76,7 @@ v1::SimulateTrialsRequest Simulate() {
   return r;
 }
 
-v1::FitDelayedPdRequest Recovery() {  // a damped sway released at t = 0.5 s
+v1::FitDelayedPdRequest DampedReleaseRecovery() {  // a damped sway released at t = 0.5 s
   v1::FitDelayedPdRequest r;
   r.set_sample_period_s(1.0 / 120.0);
   r.set_a_per_s2(0.75);
