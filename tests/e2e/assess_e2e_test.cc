@@ -427,7 +427,7 @@ TEST_F(AssessE2e, CsvUploadErrorsNameTheColumnAndLine) {
 }
 
 TEST_F(AssessE2e, GmmFillsHansensJAndAnUnofferedEstimatorNamesTheField) {
-  AssessBalanceRequest r = SmallImu();
+  AssessBalanceRequest r = Dip().request;
   r.set_estimator(balance::v1::ESTIMATOR_GMM);
   const AssessBalanceResponse out = Both(&Stub::AssessBalance, kAssessRoute, r);
   EXPECT_EQ(out.estimator(), balance::v1::ESTIMATOR_GMM);

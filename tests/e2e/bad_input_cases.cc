@@ -280,36 +280,36 @@ std::vector<MessageCase> MessageCases() {
               kInvalid, "model", "one of scalar or pendulum"),
 
       // FitDelayedPd
-      Make<F>("no trials", fit, Recovery, [](F* r) { r->clear_trials(); },
+      Make<F>("no trials", fit, DampedReleaseRecovery, [](F* r) { r->clear_trials(); },
               kInvalid, "trials", "at least one trial"),
-      Make<F>("1-sample trial", fit, Recovery,
+      Make<F>("1-sample trial", fit, DampedReleaseRecovery,
               [](F* r) { r->mutable_trials(0)->mutable_tilt_rad()->Truncate(1); },
               kInvalid, "trials[0].tilt_rad", "at least 16 samples"),
-      Make<F>("zero dt", fit, Recovery, [](F* r) { r->set_sample_period_s(0); },
+      Make<F>("zero dt", fit, DampedReleaseRecovery, [](F* r) { r->set_sample_period_s(0); },
               kInvalid, "sample_period_s", "finite and > 0"),
-      Make<F>("negative dt", fit, Recovery, [](F* r) { r->set_sample_period_s(-0.01); },
+      Make<F>("negative dt", fit, DampedReleaseRecovery, [](F* r) { r->set_sample_period_s(-0.01); },
               kInvalid, "sample_period_s", "finite and > 0"),
-      Make<F>("markers x and z differ", fit, Recovery, [](F* r) {
+      Make<F>("markers x and z differ", fit, DampedReleaseRecovery, [](F* r) {
         auto* t = r->mutable_trials(0);
         t->clear_tilt_rad();
         for (int i = 0; i < 5 * 100; ++i) t->mutable_markers()->add_x(0.01 * i);
         for (int i = 0; i < 5 * 99; ++i) t->mutable_markers()->add_z(0.01 * i);
       }, kInvalid, "trials[0].markers.z", "as many values as x"),
-      Make<F>("tilt and markers", fit, Recovery, [](F* r) {
+      Make<F>("tilt and markers", fit, DampedReleaseRecovery, [](F* r) {
         for (int i = 0; i < 5 * 100; ++i) {
           r->mutable_trials(0)->mutable_markers()->add_x(0.01 * i);
           r->mutable_trials(0)->mutable_markers()->add_z(0.01 * i);
         }
       }, kInvalid, "trials[0].markers", "not both"),
-      Make<F>("NaN a", fit, Recovery, [](F* r) { r->set_a_per_s2(kNaN); },
+      Make<F>("NaN a", fit, DampedReleaseRecovery, [](F* r) { r->set_a_per_s2(kNaN); },
               kInvalid, "a_per_s2", "finite"),
-      Make<F>("absurd a 1e300", fit, Recovery, [](F* r) { r->set_a_per_s2(1e300); },
+      Make<F>("absurd a 1e300", fit, DampedReleaseRecovery, [](F* r) { r->set_a_per_s2(1e300); },
               kInvalid, "trials[0].tilt_rad", "ends before the fit window"),
-      Make<F>("absurd window 1e300 s", fit, Recovery, [](F* r) { r->set_fit_window_s(1e300); },
+      Make<F>("absurd window 1e300 s", fit, DampedReleaseRecovery, [](F* r) { r->set_fit_window_s(1e300); },
               kInvalid, "trials[0].tilt_rad", "ends before the fit window"),
-      Make<F>("constant tilt", fit, Recovery, [](F* r) { FillTilt(r, 0.01); },
+      Make<F>("constant tilt", fit, DampedReleaseRecovery, [](F* r) { FillTilt(r, 0.01); },
               kInvalid, "trials[0].tilt_rad", ""),
-      Make<F>("unknown direction", fit, Recovery,
+      Make<F>("unknown direction", fit, DampedReleaseRecovery,
               [](F* r) { r->mutable_trials(0)->set_direction(static_cast<v1::PushDirection>(9)); },
               kInvalid, "trials[0].direction", "unknown enum value"),
 

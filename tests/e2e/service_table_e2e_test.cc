@@ -94,14 +94,14 @@ TEST(ServiceTableErrorsE2e, RestBodyCodeEqualsTheHttpStatusForEveryErrorClass) {
     std::function<httplib::Result()> send;
     int status;
   };
-  const std::string big(2 << 20, ' ');
+  // 413 (declared length over the limit) is answered before the body is read and the
+  // connection closed, so it is probed over raw TCP in bad_input_corpus_test.cc.
   const std::vector<Probe> probes = {
       {"validation 400", [&] { return rest->Post("/v1:identifySystem", "{}", "application/json"); }, 400},
       {"bad JSON 400", [&] { return rest->Post("/v1:identifySystem", "{", "application/json"); }, 400},
       {"unknown route 404", [&] { return rest->Post("/v1:nope", "{}", "application/json"); }, 404},
       {"unary 415", [&] { return rest->Post("/v1:identifySystem", "x", "text/plain"); }, 415},
       {"cohort 415", [&] { return rest->Post("/v1:scoreCohort", "x", "text/plain"); }, 415},
-      {"too large 413", [&] { return rest->Post("/v1:identifySystem", big, "application/json"); }, 413},
       {"lookup miss 404",
        [&] {
          return rest->Post("/v1:lookupResult",

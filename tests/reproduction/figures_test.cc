@@ -62,7 +62,7 @@ TEST(FiguresTest, Figure1HasOnePanelPerSigmaAndOneSeriesPerMethod) {
   }
   const Figure fig = Figure1Svg(rows);
   ASSERT_EQ(fig.line_panels.size(), 2u);
-  EXPECT_EQ(fig.line_panels[0].series.size(), 3u);
+  EXPECT_EQ(fig.line_panels[0].series.size(), 4u);  // three methods and the zero line
   EXPECT_EQ(Figure1Csv(rows).rows(), 6u);
 }
 
