@@ -264,14 +264,18 @@ double RelativeChange(const Params& a, const Params& b) {
 // start so that one step length suits F (entries ~ 10^2 s^-2) and the
 // variances (~ 10^-5) alike; unscaled, the large F entries set the step and
 // the slowly converging variances get no acceleration.
-struct Packing {
+struct PackingScales {
   double f_scale = 1, noise_scale = 1;
   VectorXd r_scale;
 
-  explicit Packing(const Params& start)
+  explicit PackingScales(const Params& start)
       : f_scale(std::max(start.f.norm(), 1e-300)),
         noise_scale(std::max(start.noise.norm(), 1e-300)),
         r_scale(start.r.cwiseMax(1e-300)) {}
+};
+
+struct Packing : PackingScales {
+  using PackingScales::PackingScales;
 
   VectorXd Pack(const Params& th) const {
     VectorXd v(th.f.size() + th.noise.size() + th.r.size());
@@ -302,14 +306,8 @@ struct Packing {
 // onto their floor, where EM then creeps (a variance near 0 moves by a
 // factor per step) and the step test stops far from the maximum; on the log
 // scale every combination is a positive variance.
-struct LogPacking {
-  double f_scale = 1, noise_scale = 1;
-  VectorXd r_scale;
-
-  explicit LogPacking(const Params& start)
-      : f_scale(std::max(start.f.norm(), 1e-300)),
-        noise_scale(std::max(start.noise.norm(), 1e-300)),
-        r_scale(start.r.cwiseMax(1e-300)) {}
+struct LogPacking : PackingScales {
+  using PackingScales::PackingScales;
 
   // exp or log of a symmetric matrix through its eigen-decomposition.
   template <typename Fn>
