@@ -339,10 +339,10 @@ class SqliteResultCache final : public ResultCache {
 
   bool OpenLocked() {
     std::string error;
-    int rc = TryOpenLocked(&error);
+    int rc = TryOpenWithinBusyTimeoutLocked(&error);
     if (rc != SQLITE_OK && IsCorruption(rc) && !options_.read_only) {
       MoveAsideLocked(error);
-      rc = TryOpenLocked(&error);
+      rc = TryOpenWithinBusyTimeoutLocked(&error);
     }
     if (rc != SQLITE_OK) {
       CloseAnchorLocked();
@@ -353,6 +353,27 @@ class SqliteResultCache final : public ResultCache {
       return false;
     }
     return true;
+  }
+
+  // Two processes opening one new file race to turn it into WAL and create
+  // the schema; SQLite may answer the loser SQLITE_BUSY at once, without
+  // calling the busy handler (a connection upgrading its lock could
+  // deadlock). Retry for as long as a statement would wait, so a busy
+  // neighbour costs milliseconds, not reopen_interval_ms of uncached serving.
+  int TryOpenWithinBusyTimeoutLocked(std::string* error) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::milliseconds(options_.busy_timeout_ms);
+    auto pause = std::chrono::milliseconds(1);
+    for (;;) {
+      const int rc = TryOpenLocked(error);
+      const int primary = rc & 0xFF;
+      if ((primary != SQLITE_BUSY && primary != SQLITE_LOCKED) ||
+          std::chrono::steady_clock::now() + pause > deadline) {
+        return rc;
+      }
+      std::this_thread::sleep_for(pause);
+      pause = std::min(2 * pause, std::chrono::milliseconds(50));
+    }
   }
 
   int TryOpenLocked(std::string* error) {
