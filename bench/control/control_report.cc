@@ -4,8 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include <Eigen/Dense>
-
+#include "core/common/eigen_decompositions.h"
 #include "core/control/dip_model.h"
 #include "core/control/discretization.h"
 #include "core/control/lqr.h"

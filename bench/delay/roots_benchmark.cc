@@ -7,8 +7,7 @@
 #include <complex>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-
+#include "core/common/eigen_decompositions.h"
 #include "core/delay/collocation.h"
 #include "core/delay/delayed_pd.h"
 #include "core/delay/hessenberg_eigenvalues.h"

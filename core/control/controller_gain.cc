@@ -1,8 +1,7 @@
 #include "core/control/controller_gain.h"
 
-#include <Eigen/Dense>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::control {
 namespace {

@@ -1,11 +1,11 @@
 #include "core/control/dip_simulator.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/discretization.h"
 #include "core/control/lyapunov.h"
 #include "core/control/normal_rng.h"

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::control {
 namespace {

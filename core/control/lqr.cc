@@ -4,9 +4,8 @@
 #include <complex>
 #include <limits>
 
-#include <Eigen/Dense>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lyapunov.h"
 
 namespace balance::control {

@@ -2,9 +2,8 @@
 
 #include <complex>
 
-#include <Eigen/Dense>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::control {
 namespace {

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/delay/characteristic_function.h"
 #include "core/delay/collocation.h"
 #include "core/delay/hessenberg_eigenvalues.h"

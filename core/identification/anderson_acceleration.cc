@@ -1,8 +1,8 @@
 #include "core/identification/anderson_acceleration.h"
 
-#include <algorithm>
+#include "core/common/eigen_decompositions.h"
 
-#include <Eigen/QR>
+#include <algorithm>
 
 namespace balance::identification {
 

@@ -4,11 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/SVD>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/pseudo_inverse.h"
 #include "core/identification/spectral_radius.h"
 

@@ -1,9 +1,9 @@
 #include "core/identification/floquet.h"
 
+#include "core/common/eigen_decompositions.h"
+
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Eigenvalues>
 
 namespace balance::identification {
 namespace {

@@ -4,10 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/QR>
-#include <Eigen/Eigenvalues>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/pseudo_inverse.h"
 #include "core/identification/spectral_radius.h"
 

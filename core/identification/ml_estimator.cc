@@ -6,11 +6,8 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/anderson_acceleration.h"
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"

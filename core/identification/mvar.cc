@@ -3,12 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/QR>
-#include <Eigen/SVD>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/pseudo_inverse.h"
 
 namespace balance::identification {

@@ -1,8 +1,8 @@
 #include "core/identification/pseudo_inverse.h"
 
-#include <limits>
+#include "core/common/eigen_decompositions.h"
 
-#include <Eigen/SVD>
+#include <limits>
 
 namespace balance::identification::internal {
 

@@ -2,7 +2,7 @@
 // stability margin the estimators report for an identified A.
 #pragma once
 
-#include <Eigen/Eigenvalues>
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::identification::internal {
 

@@ -5,11 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/QR>
-
-#include <Eigen/LU>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/recovery/delayed_signal.h"
 
 namespace balance::recovery {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/QR>
 #include <ceres/ceres.h>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/recovery/ceres_solver_options.h"
 #include "core/recovery/delayed_signal.h"
 

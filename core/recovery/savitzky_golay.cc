@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/QR>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::recovery {
 

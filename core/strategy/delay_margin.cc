@@ -6,11 +6,10 @@
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <unsupported/Eigen/KroneckerProduct>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::strategy {
 

@@ -5,9 +5,8 @@
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::strategy {
 

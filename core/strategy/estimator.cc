@@ -2,11 +2,10 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lqr.h"
 
 namespace balance::strategy {

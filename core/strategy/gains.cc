@@ -2,10 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lqr.h"
 
 namespace balance::strategy {

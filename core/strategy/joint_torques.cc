@@ -1,9 +1,7 @@
 #include "core/strategy/joint_torques.h"
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::strategy {
 

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lyapunov.h"
 
 namespace balance::strategy {

@@ -1,8 +1,7 @@
 #include "core/strategy/strategy_space.h"
 
-#include <Eigen/SVD>
-
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::strategy {
 

@@ -1,6 +1,6 @@
+#include "core/common/eigen_decompositions.h"
 #include "core/control/controller_gain.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"

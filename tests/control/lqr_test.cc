@@ -1,8 +1,8 @@
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lqr.h"
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"

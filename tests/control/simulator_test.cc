@@ -1,10 +1,10 @@
+#include "core/common/eigen_decompositions.h"
 #include "core/control/dip_simulator.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"

@@ -4,7 +4,7 @@
 // double-pendulum Lagrangian at q = 0.
 #pragma once
 
-#include <Eigen/Dense>
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::control::testing {
 

@@ -2,6 +2,7 @@
 // solver (Eigen::EigenSolver, Hessenberg reduction + its own real Schur
 // iteration) and against closed forms; and the precomputed Hessenberg form of
 // the collocation matrix against the generator matrix itself.
+#include "core/common/eigen_decompositions.h"
 #include "core/delay/hessenberg_eigenvalues.h"
 
 #include <algorithm>
@@ -10,7 +11,6 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "core/delay/collocation.h"

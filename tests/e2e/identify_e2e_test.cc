@@ -4,12 +4,11 @@
 #include <cmath>
 #include <complex>
 
-#include <Eigen/Eigenvalues>
-
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include "core/common/eigen_decompositions.h"
 #include "server/transport/json_codec.h"
 #include "tests/e2e/test_server.h"
 

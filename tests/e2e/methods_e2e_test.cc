@@ -3,11 +3,11 @@
 #include <array>
 #include <regex>
 
-#include <Eigen/Dense>
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include "core/common/eigen_decompositions.h"
 #include "server/transport/json_codec.h"
 #include "tests/e2e/both_transports_fixture.h"
 #include "tests/e2e/test_server.h"

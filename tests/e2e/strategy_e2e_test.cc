@@ -8,10 +8,10 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "core/common/eigen_decompositions.h"
 #include "core/strategy/gains.h"
 #include "core/strategy/joint_torques.h"
 #include "core/strategy/response.h"
@@ -36,7 +36,6 @@ constexpr const char* kFit = "/v1:fitStrategyObjectives";
 Eigen::MatrixXd Mat(const balance::v1::Matrix& m) {
   return Eigen::Map<const RowMatrix>(m.data().data(), m.rows(), m.cols());
 }
-
 
 // Strategy basis b of eq. (4), typed from the paper (not taken from core).
 Eigen::Matrix<double, 3, 2> PaperBasis() {

@@ -2,8 +2,7 @@
 // known in closed form: x* = (I - M)^{-1} b for g(x) = M x + b.
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
-
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/anderson_acceleration.h"
 
 namespace balance::identification {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
 #include "simulate.h"

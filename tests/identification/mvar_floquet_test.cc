@@ -4,10 +4,10 @@
 #include <complex>
 #include <random>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/identification/estimators.h"
 #include "core/identification/floquet.h"
 #include "core/identification/mvar.h"

@@ -16,13 +16,11 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
-
+#include "core/common/eigen_decompositions.h"
 #include "core/imu/sway_measures.h"
 
 namespace balance::imu {
 namespace {
-
 
 // ---------------------------------------------------------------- reference
 

@@ -1,8 +1,8 @@
+#include "core/common/eigen_decompositions.h"
 #include "core/recovery/fixed_delay_fit.h"
 
 #include <cmath>
 
-#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"

@@ -2,10 +2,10 @@
 // computed by hand here, independently of the Monte-Carlo runs.
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "bench/reproduction/experiments.h"
+#include "core/common/eigen_decompositions.h"
 
 namespace balance::reproduction {
 namespace {

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "core/common/angles.h"
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/strategy/delay_margin.h"
 #include "core/strategy/delay_spectrum.h"
 #include "core/strategy/gains.h"
@@ -16,7 +16,6 @@
 
 namespace balance::strategy {
 namespace {
-
 
 // Closed form from the Appendix B structure: in p = W^-1 theta the delayed
 // loop splits into s^2 + (sqrt(2t) s + t) e^{-s tau} = 0 per eigenvalue t of

@@ -3,18 +3,17 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "core/common/angles.h"
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lqr.h"
 #include "core/strategy/gains.h"
 #include "core/strategy/response.h"
 
 namespace balance::strategy {
 namespace {
-
 
 // Acceptance: K_r(sigma) = [sigma K1, sqrt(sigma) K2] to 1e-9 relative for
 // sigma in {0.5, 1, 2.4} and mu in {0.98, 0.99, 0.997}. K_r is one CARE

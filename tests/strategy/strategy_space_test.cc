@@ -2,13 +2,12 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/strategy/objectives.h"
 #include "core/strategy/strategy_space.h"
 

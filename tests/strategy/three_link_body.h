@@ -4,8 +4,7 @@
 // for any invertible body, so these numbers are a fixture, not a reference.
 #pragma once
 
-#include <Eigen/Dense>
-
+#include "core/common/eigen_decompositions.h"
 #include "core/strategy/joint_torques.h"
 
 namespace balance::strategy::testing {

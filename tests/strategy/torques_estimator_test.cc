@@ -6,13 +6,12 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/common/angles.h"
 #include "core/common/check.h"
+#include "core/common/eigen_decompositions.h"
 #include "core/control/lyapunov.h"
 #include "core/strategy/estimator.h"
 #include "core/strategy/gains.h"
@@ -23,8 +22,6 @@ namespace balance::strategy {
 namespace {
 
 using testing::MakeThreeLinkModel;
-
-
 
 // Independent check of eq. (13): simulate the full 6-state model (11) under
 // the computed torques. The knee must stay straight and the ankle/hip
