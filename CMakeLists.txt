@@ -9,7 +9,11 @@ endif()
 # installed (scripts/install-deps.sh installs it); a first build is unchanged.
 find_program(BALANCE_ID_CCACHE ccache)
 if(BALANCE_ID_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${BALANCE_ID_CCACHE})
+  # ccache caches files that use a precompiled header only when told that
+  # the header's macros and time stamps may be trusted.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${BALANCE_ID_CCACHE})
 endif()
 # Build time (docs/build.md). Outside core/, most of a cold build is
 # parsing and instantiating the same gtest, protobuf, gRPC and Eigen
@@ -27,6 +31,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BALANCE_ID_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BALANCE_ID_BUILD_BENCH "Build benchmarks and the reproduction tool" ON)
+option(BALANCE_ID_PRECOMPILED_HEADERS "Precompile the headers that core/ and the tests parse in every file" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -47,6 +52,12 @@ function(bid_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  if(TARGET bid_test_pch)
+    target_precompile_headers(${name} REUSE_FROM bid_test_pch)
+    # gRPC's targets add -pthread (it defines _REENTRANT, which the headers
+    # test); every test target gets it so that all match the one header.
+    target_compile_options(${name} PRIVATE -pthread -Winvalid-pch)
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 60
@@ -72,6 +83,25 @@ foreach(part proto storage server clients)
     add_subdirectory(${part})
   endif()
 endforeach()
+# Every test target includes the same system headers (gtest, Eigen, gRPC,
+# protobuf, nlohmann-json), about 10 s of parsing per translation unit.
+# They are parsed once into a precompiled header that all test targets
+# reuse; that works because the test targets share their flags (the build
+# type's, then -O1), and -Winvalid-pch says so if one ever does not.
+if(BALANCE_ID_BUILD_TESTS AND BALANCE_ID_PRECOMPILED_HEADERS)
+  find_package(gRPC CONFIG REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/bid_test_pch.cc CONTENT "// precompiled headers only\n")
+  add_library(bid_test_pch OBJECT ${CMAKE_BINARY_DIR}/bid_test_pch.cc)
+  target_link_libraries(bid_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen
+                        gRPC::grpc++ nlohmann_json::nlohmann_json)
+  target_compile_options(bid_test_pch PRIVATE $<$<CONFIG:Release>:-O1> -pthread)
+  target_precompile_headers(bid_test_pch PRIVATE
+    <Eigen/Dense> ${PROJECT_SOURCE_DIR}/core/common/eigen_decompositions.h
+    <gtest/gtest.h> <gmock/gmock.h> <grpcpp/grpcpp.h>
+    <google/protobuf/util/json_util.h> <nlohmann/json.hpp>
+    <cmath> <filesystem> <random> <regex> <string> <vector>)
+endif()
 if(BALANCE_ID_BUILD_TESTS)
   bid_add_module_dirs(tests)
 endif()

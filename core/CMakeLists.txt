@@ -1,8 +1,7 @@
 # Eigen's heavy decompositions, instantiated once (common/eigen_decompositions.h).
 add_library(bid_eigen_decompositions STATIC
   common/eigen_decompositions_real_eigensolver.cc
-  common/eigen_decompositions_other_eigensolvers.cc
-  common/eigen_decompositions_svd.cc
+  common/eigen_decompositions_symmetric_and_svd.cc
   common/eigen_decompositions_lu_cholesky_qr.cc
 )
 target_include_directories(bid_eigen_decompositions PUBLIC ${PROJECT_SOURCE_DIR})
@@ -20,3 +19,27 @@ target_link_libraries(bid_common INTERFACE Eigen3::Eigen bid_eigen_decomposition
 # Targets are linked by name, so the order folders are added in does not
 # matter.
 bid_add_module_dirs(.)
+
+# Every core file parses Eigen, about 3 s of CPU each at -O3. The modules
+# share their flags, so Eigen (with the shared decompositions' declarations)
+# is parsed once into a precompiled header that every core library reuses.
+if(BALANCE_ID_PRECOMPILED_HEADERS)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bid_core_pch.cc
+       CONTENT "// precompiled headers only\n")
+  add_library(bid_core_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/bid_core_pch.cc)
+  target_link_libraries(bid_core_pch PRIVATE bid_common)
+  target_precompile_headers(bid_core_pch PRIVATE
+    <algorithm> <cmath> <complex> <limits> <sstream> <string> <vector>
+    <Eigen/Dense> ${PROJECT_SOURCE_DIR}/core/common/eigen_decompositions.h)
+  get_property(module_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
+  foreach(dir ${module_dirs})
+    get_property(module_targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(target ${module_targets})
+      get_target_property(type ${target} TYPE)
+      if(type STREQUAL "STATIC_LIBRARY")
+        target_precompile_headers(${target} REUSE_FROM bid_core_pch)
+        target_compile_options(${target} PRIVATE -Winvalid-pch)
+      endif()
+    endforeach()
+  endforeach()
+endif()

@@ -1,11 +1,12 @@
-// Eigen's dense decompositions of dynamic-size double matrices, compiled once
+// Eigen's dense decompositions of dynamic-size double matrices (and the
+// eigensolver of the 4-state models), compiled once
 // in the eigen_decompositions_*.cc files instead of in every file that uses
 // them. Each one is heavy to instantiate: an EigenSolver<MatrixXd> alone adds
 // about 20 s of compile CPU to a translation unit (Eigen 3.4, g++ 12, -O3),
 // and more than twenty files use it. Include this header in place of
 // <Eigen/Dense> where a file computes a decomposition.
 //
-// Only a decomposition computed from a plain MatrixXd (or MatrixXcd) uses the
+// Only a decomposition computed from a plain MatrixXd (or Matrix4d) uses the
 // shared copy: the constructors and compute() are templates on their
 // argument, so passing an expression or an Eigen::Ref instantiates a private
 // copy as before. That is still correct, only slower to compile; evaluate
@@ -20,29 +21,21 @@
   EXTERN template class Eigen::EigenSolver<Eigen::MatrixXd>;        \
   EXTERN template Eigen::EigenSolver<Eigen::MatrixXd>&              \
   Eigen::EigenSolver<Eigen::MatrixXd>::compute(                     \
-      const Eigen::EigenBase<Eigen::MatrixXd>&, bool);
+      const Eigen::EigenBase<Eigen::MatrixXd>&, bool);              \
+  EXTERN template class Eigen::EigenSolver<Eigen::Matrix4d>;        \
+  EXTERN template Eigen::EigenSolver<Eigen::Matrix4d>&              \
+  Eigen::EigenSolver<Eigen::Matrix4d>::compute(                     \
+      const Eigen::EigenBase<Eigen::Matrix4d>&, bool);
 
-#define BALANCE_ID_EIGEN_OTHER_EIGENSOLVERS(EXTERN)                       \
+#define BALANCE_ID_EIGEN_SYMMETRIC_AND_SVD(EXTERN)                       \
   EXTERN template class Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>;   \
   EXTERN template Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>&         \
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>::compute(                \
       const Eigen::EigenBase<Eigen::MatrixXd>&, int);                     \
-  EXTERN template class Eigen::ComplexEigenSolver<Eigen::MatrixXcd>;      \
-  EXTERN template Eigen::ComplexEigenSolver<Eigen::MatrixXcd>&            \
-  Eigen::ComplexEigenSolver<Eigen::MatrixXcd>::compute(                   \
-      const Eigen::EigenBase<Eigen::MatrixXcd>&, bool);                   \
-  EXTERN template class Eigen::ComplexSchur<Eigen::MatrixXcd>;            \
-  EXTERN template Eigen::ComplexSchur<Eigen::MatrixXcd>&                  \
-  Eigen::ComplexSchur<Eigen::MatrixXcd>::compute(                         \
-      const Eigen::EigenBase<Eigen::MatrixXcd>&, bool);
-
-#define BALANCE_ID_EIGEN_SVD(EXTERN)                           \
-  EXTERN template class Eigen::JacobiSVD<Eigen::MatrixXd>;     \
-  EXTERN template class Eigen::JacobiSVD<Eigen::MatrixXcd>;
+  EXTERN template class Eigen::JacobiSVD<Eigen::MatrixXd>;
 
 #define BALANCE_ID_EIGEN_LU_CHOLESKY_QR(EXTERN)                              \
   EXTERN template class Eigen::PartialPivLU<Eigen::MatrixXd>;                \
-  EXTERN template class Eigen::PartialPivLU<Eigen::MatrixXcd>;               \
   EXTERN template class Eigen::FullPivLU<Eigen::MatrixXd>;                   \
   EXTERN template class Eigen::LLT<Eigen::MatrixXd>;                         \
   EXTERN template Eigen::LLT<Eigen::MatrixXd>&                               \
@@ -52,13 +45,11 @@
   EXTERN template Eigen::LDLT<Eigen::MatrixXd>&                              \
   Eigen::LDLT<Eigen::MatrixXd>::compute(                                     \
       const Eigen::EigenBase<Eigen::MatrixXd>&);                             \
-  EXTERN template class Eigen::HouseholderQR<Eigen::MatrixXd>;               \
   EXTERN template class Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;         \
   EXTERN template Eigen::ColPivHouseholderQR<Eigen::MatrixXd>&               \
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd>::compute(                      \
       const Eigen::EigenBase<Eigen::MatrixXd>&);
 
 BALANCE_ID_EIGEN_REAL_EIGENSOLVER(extern)
-BALANCE_ID_EIGEN_OTHER_EIGENSOLVERS(extern)
-BALANCE_ID_EIGEN_SVD(extern)
+BALANCE_ID_EIGEN_SYMMETRIC_AND_SVD(extern)
 BALANCE_ID_EIGEN_LU_CHOLESKY_QR(extern)

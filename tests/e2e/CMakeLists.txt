@@ -62,9 +62,6 @@ if(TARGET server_e2e_test)
     BALANCE_ID_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
   add_dependencies(server_e2e_test balance-id-server)
   set_source_files_properties(${health_srcs} PROPERTIES COMPILE_OPTIONS -w)
-  # Test code needs no optimisation (the server code it drives is built
-  # Release); -O0 halves the compile time of these gRPC-heavy files.
-  target_compile_options(server_e2e_test PRIVATE -O0)
   # Smaller unity units: one unit of all files was a ~2-minute serial tail
   # at the end of a cold build on two cores.
   set_target_properties(server_e2e_test PROPERTIES UNITY_BUILD_BATCH_SIZE 5)

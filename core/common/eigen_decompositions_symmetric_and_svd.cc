@@ -2,4 +2,4 @@
 // per file so that the groups compile in parallel).
 #include "core/common/eigen_decompositions.h"
 
-BALANCE_ID_EIGEN_SVD()
+BALANCE_ID_EIGEN_SYMMETRIC_AND_SVD()
