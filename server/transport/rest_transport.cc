@@ -1,9 +1,11 @@
 #include "server/transport/rest_transport.h"
 
 #include <httplib.h>
+#include <poll.h>
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cctype>
 #include <charconv>
@@ -78,10 +80,36 @@ Status UnsupportedMediaType(const std::string& expected) {
 // stops reading: shutdown(SHUT_RD) makes the next read EOF and httplib
 // closes it. Not before the write: httplib 0.11 checks that the socket is
 // readable-alive (MSG_PEEK) before it writes.
+//
+// Closing with body bytes still unread makes the kernel answer the client
+// with a reset, and a client that is still sending its body then loses the
+// response (it sees "connection reset", not the 413). So the close lingers
+// as nginx's does: send FIN after the response, discard what the client
+// still sends until it closes, for at most kLingerTime in total.
+constexpr auto kLingerTime = std::chrono::milliseconds(2000);
+
+void DrainUntilClosed(int fd) {
+  ::shutdown(fd, SHUT_WR);
+  const auto deadline = std::chrono::steady_clock::now() + kLingerTime;
+  char discard[64 * 1024];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return;
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return;
+    const ssize_t n = ::recv(fd, discard, sizeof(discard), MSG_DONTWAIT);
+    if (n == 0) return;  // the client closed: nothing left to reset
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return;
+  }
+}
+
 void StopReading(const httplib::Request& req) {
   const int fd =
       FindConnectedSocket(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
-  if (fd >= 0) ::shutdown(fd, SHUT_RD);
+  if (fd < 0) return;
+  DrainUntilClosed(fd);
+  ::shutdown(fd, SHUT_RD);
 }
 
 void CloseAfterResponse(httplib::Response& res) {
