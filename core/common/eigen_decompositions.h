@@ -1,16 +1,17 @@
-// Eigen's dense decompositions of dynamic-size double matrices (and the
-// eigensolver of the 4-state models), compiled once
-// in the eigen_decompositions_*.cc files instead of in every file that uses
-// them. Each one is heavy to instantiate: an EigenSolver<MatrixXd> alone adds
+// Eigen's dense decompositions of dynamic-size double matrices, and the
+// eigensolvers of the 4-state models and of 2 x 2 weights, compiled once in
+// the eigen_decompositions_*.cc files instead of in every file that uses
+// them. Each is heavy to instantiate: an EigenSolver<MatrixXd> alone adds
 // about 20 s of compile CPU to a translation unit (Eigen 3.4, g++ 12, -O3),
 // and more than twenty files use it. Include this header in place of
-// <Eigen/Dense> where a file computes a decomposition.
+// <Eigen/Dense> where a file computes a decomposition (the precompiled
+// headers of core/ and of the tests include it everywhere).
 //
-// Only a decomposition computed from a plain MatrixXd (or Matrix4d) uses the
-// shared copy: the constructors and compute() are templates on their
+// Only a decomposition computed from a plain matrix of the listed type uses
+// the shared copy: the constructors and compute() are templates on their
 // argument, so passing an expression or an Eigen::Ref instantiates a private
-// copy as before. That is still correct, only slower to compile; evaluate
-// the argument into a matrix first where compile time matters.
+// copy. That is still correct, only slower to compile; evaluate the argument
+// into a matrix first.
 #pragma once
 
 #include <Eigen/Dense>
@@ -32,6 +33,10 @@
   EXTERN template Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>&         \
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>::compute(                \
       const Eigen::EigenBase<Eigen::MatrixXd>&, int);                     \
+  EXTERN template class Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>;   \
+  EXTERN template Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>&         \
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>::compute(                \
+      const Eigen::EigenBase<Eigen::Matrix2d>&, int);                     \
   EXTERN template class Eigen::JacobiSVD<Eigen::MatrixXd>;
 
 #define BALANCE_ID_EIGEN_LU_CHOLESKY_QR(EXTERN)                              \

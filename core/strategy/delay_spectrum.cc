@@ -49,7 +49,8 @@ Eigen::VectorXcd DelayedCharacteristicRoots(const Eigen::Ref<const Eigen::Matrix
   const Eigen::Index n = A0.rows();
   Eigen::VectorXcd roots;
   if (tau == 0.0) {
-    roots = Eigen::EigenSolver<Eigen::MatrixXd>(A0 + A1, false).eigenvalues();
+    const Eigen::MatrixXd undelayed = A0 + A1;  // a plain matrix: the shared EigenSolver
+    roots = Eigen::EigenSolver<Eigen::MatrixXd>(undelayed, false).eigenvalues();
   } else {
     const int N = nodes;
     // theta_j = tau (x_j - 1) / 2 maps [-1, 1] onto [-tau, 0]; theta_0 = 0.

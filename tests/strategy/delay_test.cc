@@ -28,7 +28,8 @@ double ClosedFormDelayMargin(const StrategySpace& space, double mu, double sigma
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> z_eig(Z);
   const Eigen::Matrix2d W = z_eig.operatorSqrt();
   const Eigen::Matrix2d q11 = sigma * sigma * NormalizedAngleWeight(mu);
-  const Eigen::Vector2d wqw = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(W * q11 * W).eigenvalues();
+  const Eigen::Matrix2d wqw_matrix = W * q11 * W;
+  const Eigen::Vector2d wqw = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(wqw_matrix).eigenvalues();
   const double t_max = std::sqrt(wqw(1));
   const double r2 = std::sqrt(2.0);
   return std::atan(std::sqrt(2.0 * (1.0 + r2))) / std::sqrt((1.0 + r2) * t_max);
@@ -81,8 +82,9 @@ TEST(DelayMargin, SpectralDiscretizationConfirmsTheCrossing) {
   }
   // tau = 0 reduces to the undelayed closed loop.
   const StrategyGains g = ComputeStrategyGains(space, 0.99, 1.0);
-  const double a0 = Eigen::EigenSolver<Eigen::Matrix4d>(space.A_r - space.B_r * g.K_r)
-                        .eigenvalues().real().maxCoeff();
+  const Eigen::Matrix4d closed_loop = space.A_r - space.B_r * g.K_r;
+  const double a0 =
+      Eigen::EigenSolver<Eigen::Matrix4d>(closed_loop).eigenvalues().real().maxCoeff();
   EXPECT_NEAR(DelayedSpectralAbscissa(space.A_r, -space.B_r * g.K_r, 0.0), a0, 1e-12);
 }
 

@@ -66,8 +66,8 @@ TEST(StrategyGains, ClosedLoopPolesHaveDampingOneOverSqrtTwo) {
   const StrategySpace space = MakeStrategySpace();
   for (double mu : {0.5, 0.98, 0.997}) {
     const StrategyGains g = ComputeStrategyGains(space, mu, 1.7);
-    const Eigen::Vector4cd poles =
-        Eigen::EigenSolver<Eigen::Matrix4d>(space.A_r - space.B_r * g.K_r).eigenvalues();
+    const Eigen::Matrix4d closed_loop = space.A_r - space.B_r * g.K_r;
+    const Eigen::Vector4cd poles = Eigen::EigenSolver<Eigen::Matrix4d>(closed_loop).eigenvalues();
     for (int i = 0; i < 4; ++i) {
       EXPECT_NEAR(-poles(i).real() / std::abs(poles(i)), 1.0 / std::sqrt(2.0), 1e-9);
     }

@@ -123,8 +123,9 @@ TEST(Estimator, NoisierSensorIncreasesPredictedCovariance) {
   const Eigen::MatrixXd P1 = SteadyStateKalmanFilter(model).covariance;
   model.V(2, 2) *= 10.0;  // trunk-rate sensor 10x noisier
   const Eigen::MatrixXd P2 = SteadyStateKalmanFilter(model).covariance;
+  const Eigen::MatrixXd P_increase = P2 - P1;
   const Eigen::VectorXd diff_eig =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P2 - P1).eigenvalues();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P_increase).eigenvalues();
   EXPECT_GT(diff_eig.minCoeff(), -1e-12 * P1.norm());
   EXPECT_GT(P2(2, 2), 1.05 * P1(2, 2));  // velocity uncertainty grows
 }
