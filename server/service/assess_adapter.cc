@@ -89,7 +89,13 @@ void CheckImuShapes(const balance::v1::ImuRecording& r, const ServiceLimits& lim
 
 void CheckCopShapes(const balance::v1::CopRecording& r, const ServiceLimits& limits,
                     Violations* v) {
-  if (r.unit().empty()) v->Add("cop.unit", "is required, e.g. \"cm\" (never guessed)");
+  // The unit is echoed into every sway measure and the clinician's report,
+  // so only the length units a force plate exports are taken.
+  if (r.unit().empty()) {
+    v->Add("cop.unit", "is required, e.g. \"cm\" (never guessed)");
+  } else if (r.unit() != "m" && r.unit() != "cm" && r.unit() != "mm") {
+    v->Add("cop.unit", "must be \"m\", \"cm\" or \"mm\"");
+  }
   if (r.trials_size() == 0) v->Add("cop.trials", "must hold at least one trial");
   if (static_cast<uint32_t>(r.trials_size()) > limits.max_trials) {
     v->Add("cop.trials", "must hold at most " + std::to_string(limits.max_trials) + " trials");
