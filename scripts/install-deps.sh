@@ -14,7 +14,7 @@ build_packages=(
   build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libceres-dev libboost-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libsqlite3-dev libssl-dev
+  libsqlite3-dev libssl-dev libxxhash-dev
   nlohmann-json3-dev libsimdjson-dev libcpp-httplib-dev libcli11-dev
 )
 # Tests, benchmarks and the scripts: GoogleTest/benchmark, the sqlite3

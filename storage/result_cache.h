@@ -36,7 +36,8 @@ struct CacheStats {
 };
 
 /// Key/value store of serialized responses. Keys are opaque strings (the
-/// server passes a SHA-256 hex of the canonical request + algorithm version).
+/// server passes the XXH3-128 hex of the canonical request + algorithm
+/// version, 32 characters).
 class ResultCache {
  public:
   virtual ~ResultCache() = default;

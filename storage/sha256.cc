@@ -21,15 +21,17 @@ Sha256Digest Sha256(std::string_view bytes) {
   return digest;
 }
 
-std::string ToHex(const Sha256Digest& digest) {
+std::string HexOf(const uint8_t* bytes, size_t size) {
   static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex(2 * digest.size(), '0');
-  for (size_t i = 0; i < digest.size(); ++i) {
-    hex[2 * i] = kHex[digest[i] >> 4];
-    hex[2 * i + 1] = kHex[digest[i] & 0xF];
+  std::string hex(2 * size, '0');
+  for (size_t i = 0; i < size; ++i) {
+    hex[2 * i] = kHex[bytes[i] >> 4];
+    hex[2 * i + 1] = kHex[bytes[i] & 0xF];
   }
   return hex;
 }
+
+std::string ToHex(const Sha256Digest& digest) { return HexOf(digest.data(), digest.size()); }
 
 std::string Sha256Hex(std::string_view bytes) { return ToHex(Sha256(bytes)); }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,6 +17,9 @@ Sha256Digest Sha256(std::string_view bytes);
 
 /// Lower-case hex of a digest (64 characters).
 std::string ToHex(const Sha256Digest& digest);
+
+/// Lower-case hex of `size` bytes (two characters each).
+std::string HexOf(const uint8_t* bytes, size_t size);
 
 /// Incremental SHA-256 (OpenSSL EVP_DigestUpdate): the digest of the
 /// concatenation of every Update, so a message can be hashed while it is

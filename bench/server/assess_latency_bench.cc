@@ -5,7 +5,8 @@
 // baseline: IdentifySystem (CR(10) + gains) of the states the assessment
 // derived, also a cache miss. Each call changes one sample by 1e-12 so its
 // cache key is new. Also the same request again (a cache hit: receiving
-// and hashing the request, the floor of the default path). Prints
+// and hashing the request, the floor of the default path), and the key's
+// hash alone against SHA-256 of the same bytes. Prints
 // p50/p90/p99 in ms, the CPU model and the lag-product kernel the
 // identification used. Usage: bench_assess_latency [calls [response-file]].
 #include <algorithm>
@@ -18,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <grpcpp/grpcpp.h>
 
 #include "balance/v1/balance.grpc.pb.h"
@@ -28,6 +31,8 @@
 #include "bench/server/bench_server.h"
 #include "bench/server/latency_report.h"
 #include "server/app/server_app.h"
+#include "storage/content_hash.h"
+#include "storage/result_cache.h"
 
 namespace {
 
@@ -100,6 +105,23 @@ int main(int argc, char** argv) {
   balance::v1::AssessBalanceRequest assess = TwoImuRecording();
   std::printf("request: 5 trials x 9000 samples x 2 IMUs; %.2f MB protobuf\n",
               assess.ByteSizeLong() / 1e6);
+  {
+    // What the cache key costs every default call on this request: its
+    // hash (XXH3-128) against SHA-256 of the same canonical bytes.
+    std::string canonical;
+    {
+      google::protobuf::io::StringOutputStream sink(&canonical);
+      google::protobuf::io::CodedOutputStream coded(&sink);
+      coded.SetSerializationDeterministic(true);
+      assess.SerializeToCodedStream(&coded);
+    }
+    balance::bench::ReportLatency("cache key hash: XXH3-128 of the 4.3 MB request", n, 1, [&](int) {
+      return !balance::storage::ToHex(balance::storage::Xxh3_128(canonical)).empty();
+    });
+    balance::bench::ReportLatency("same bytes through SHA-256 (OpenSSL)", n, 1, [&](int) {
+      return !balance::storage::Sha256Hex(canonical).empty();
+    });
+  }
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(-1);
   auto stub = balance::v1::BalanceService::NewStub(grpc::CreateCustomChannel(
@@ -131,7 +153,7 @@ int main(int argc, char** argv) {
            out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
   });
   // The floor of the default path: the last request again is a cache hit,
-  // which receives, canonicalizes and SHA-256-hashes the request like a
+  // which receives, canonicalizes and hashes (XXH3-128) the request like a
   // miss and computes nothing.
   balance::bench::ReportLatency("gRPC AssessBalance, same request (cache hit)", n, 1, [&](int) {
     grpc::ClientContext ctx;

@@ -1,4 +1,4 @@
-// Round-trip latency of IdentifySystem on the issue-5 request (5 trials x
+// Round-trip latency of IdentifySystem on the paper-sized request (5 trials x
 // 9000 x 4 channels) against an in-process server on loopback: gRPC,
 // REST JSON and REST protobuf: on the default path (cache on, a request
 // not yet cached) and with the cache bypassed (full decode + CR(10) +
@@ -7,7 +7,7 @@
 // before any work (gRPC: by a second server that requires a token, after
 // gRPC has received and parsed the message; REST: POSTed to an unknown
 // route, after httplib has read the body). The in-process hit cost
-// (BalanceService::Call on a hit: normalize + SHA-256 key + SQLite get +
+// (BalanceService::Call on a hit: normalize + XXH3-128 key + SQLite get +
 // parse, no transport) separates the cache from the wire. Prints
 // p50/p90/p99 in ms. LookupResult by the returned cache_key is the hit
 // without resending the request.

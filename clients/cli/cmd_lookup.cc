@@ -10,15 +10,15 @@ namespace {
 class LookupCommand final : public Command {
  public:
   void AddOptions(CLI::App& app) override {
-    app.add_option("--key", key_, "metadata.cache_key of the result (64 hex digits)")
+    app.add_option("--key", key_, "metadata.cache_key of the result (32 hex digits)")
         ->required()
         ->check(CLI::Validator(
             [](std::string& v) {
-              const bool hex = v.size() == 64 &&
+              const bool hex = v.size() == 32 &&
                                v.find_first_not_of("0123456789abcdef") == std::string::npos;
-              return hex ? std::string() : std::string("must be 64 lower-case hex digits");
+              return hex ? std::string() : std::string("must be 32 lower-case hex digits");
             },
-            "HEX64"));
+            "HEX32"));
     app.add_option("--method", method_, "the method that produced it")
         ->capture_default_str()
         ->check(CLI::IsMember({"IdentifySystem", "FitDelayedPd", "AnalyzeDelayStability",

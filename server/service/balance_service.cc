@@ -15,7 +15,7 @@
 #include "server/service/core_error_status.h"
 #include "server/service/method_table.h"
 #include "server/service/version.h"
-#include "storage/sha256.h"
+#include "storage/content_hash.h"
 
 namespace balance::server {
 namespace {
@@ -89,11 +89,11 @@ void CanonicalizeSignedZeros(pb::Message* message, int depth = 0) {
   }
 }
 
-// A ZeroCopyOutputStream that feeds a SHA-256 hasher in blocks of at most
+// A ZeroCopyOutputStream that feeds the key hasher in blocks of at most
 // 64 KiB (sized to the message, uninitialized: small requests stay cheap).
 class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
  public:
-  HashingOutputStream(balance::storage::Sha256Hasher* hasher, size_t message_bytes)
+  HashingOutputStream(balance::storage::Xxh3Hasher* hasher, size_t message_bytes)
       : hasher_(hasher),
         capacity_(std::clamp<size_t>(message_bytes, 64, 64 * 1024)),
         buffer_(new char[capacity_]) {}
@@ -117,7 +117,7 @@ class HashingOutputStream final : public pb::io::ZeroCopyOutputStream {
     flushed_ += used_;
     used_ = 0;
   }
-  balance::storage::Sha256Hasher* hasher_;
+  balance::storage::Xxh3Hasher* hasher_;
   size_t capacity_;
   std::unique_ptr<char[]> buffer_;
   size_t used_ = 0;
@@ -190,11 +190,12 @@ const MethodSpec* BalanceService::FindRestRoute(std::string_view verb,
 
 std::string BalanceService::CacheKey(const MethodSpec& method,
                                      const pb::Message& normalized) const {
-  // SHA-256 of the deterministic binary serialization of the parsed message:
-  // independent of JSON vs binary input and of field order on the wire. The
+  // XXH3-128 of the deterministic binary serialization of the parsed
+  // message: independent of JSON vs binary input and of field order on the
+  // wire (why not a cryptographic hash: docs/storage.md, "Cache keys"). The
   // serializer writes straight into the hasher (HashingOutputStream), so a
   // 1.4 MB request is not copied into a buffer first.
-  balance::storage::Sha256Hasher hasher;
+  balance::storage::Xxh3Hasher hasher;
   hasher.Update(kAlgorithmVersion);
   hasher.Update("\n");
   hasher.Update(method.name);

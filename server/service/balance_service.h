@@ -1,6 +1,6 @@
 // The one service layer both transports call: request message in, response
 // message or Status out. It owns validation (via each method's normalize),
-// the result cache (key = SHA-256 of algorithm version + method + the
+// the result cache (key = XXH3-128 of algorithm version + method + the
 // deterministic serialization of the normalized request, options cleared),
 // bounded concurrency, and the mapping of core exceptions to codes:
 //   balance::InvalidInput     -> INVALID_ARGUMENT (message forwarded)

@@ -26,7 +26,7 @@ const pb::FieldDescriptor* ResultField(const MethodSpec& method) {
 }
 
 bool IsLowerHexKey(const std::string& key) {
-  if (key.size() != 64) return false;
+  if (key.size() != 32) return false;  // XXH3-128 in hex
   for (unsigned char c : key) {
     if (!std::isdigit(c) && (c < 'a' || c > 'f')) return false;
   }
@@ -53,7 +53,7 @@ MethodSpec LookupResultMethod(BalanceService& service) {
       v.Add("method", "must name a method whose results are cached, e.g. IdentifySystem");
     }
     if (!IsLowerHexKey(r.cache_key())) {
-      v.Add("cache_key", "must be the 64 lower-case hex digits of ResponseMetadata.cache_key");
+      v.Add("cache_key", "must be the 32 lower-case hex digits of ResponseMetadata.cache_key");
     }
     return v.ToStatus();
   };

@@ -141,7 +141,7 @@ v1::AssessBalanceRequest Assess() {  // centre-of-pressure sway in cm
 v1::LookupResultRequest Lookup() {
   v1::LookupResultRequest r;
   r.set_method("IdentifySystem");
-  r.set_cache_key(std::string(64, 'a'));
+  r.set_cache_key(std::string(32, 'a'));
   return r;
 }
 
@@ -390,7 +390,7 @@ std::vector<MessageCase> MessageCases() {
           kInvalid, "method", "must name a method"),
       Make<v1::LookupResultRequest>("unicode cache key", "LookupResult", Lookup,
           [](v1::LookupResultRequest* r) { r->set_cache_key(kUnicodeGarbage); },
-          kInvalid, "cache_key", "64 lower-case hex digits"),
+          kInvalid, "cache_key", "32 lower-case hex digits"),
   };
 }
 

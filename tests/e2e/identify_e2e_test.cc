@@ -261,7 +261,7 @@ TEST(IdentifyE2e, LookupResultByCacheKeyOverBothTransports) {
   ASSERT_TRUE(stub->IdentifySystem(&ctx, request, &first).ok());
   ASSERT_EQ(first.metadata().cache(), balance::v1::CACHE_STATUS_MISS);
   const std::string key = first.metadata().cache_key();
-  // The key is the service's SHA-256 of the normalized request.
+  // The key is the service's XXH3-128 of the normalized request.
   IdentifySystemRequest normalized = request;
   const auto* method = server.app().service().FindMethod("IdentifySystem");
   ASSERT_TRUE(method->normalize(&normalized, server.app().service().limits()).ok());
@@ -294,7 +294,7 @@ TEST(IdentifyE2e, LookupResultByCacheKeyOverBothTransports) {
 
   // A key that was never stored: NOT_FOUND / 404 naming cache_key.
   balance::v1::LookupResultRequest missing = lookup;
-  missing.set_cache_key(std::string(64, '0'));
+  missing.set_cache_key(std::string(32, '0'));
   grpc::ClientContext mctx;
   balance::v1::CohortResult none;
   EXPECT_EQ(stub->LookupResult(&mctx, missing, &none).error_code(), grpc::StatusCode::NOT_FOUND);

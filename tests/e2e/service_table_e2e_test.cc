@@ -105,7 +105,7 @@ TEST(ServiceTableErrorsE2e, RestBodyCodeEqualsTheHttpStatusForEveryErrorClass) {
       {"lookup miss 404",
        [&] {
          return rest->Post("/v1:lookupResult",
-                           R"({"method":"IdentifySystem","cacheKey":")" + std::string(64, 'a') + "\"}",
+                           R"({"method":"IdentifySystem","cacheKey":")" + std::string(32, 'a') + "\"}",
                            "application/json");
        },
        404},

@@ -1,6 +1,7 @@
 find_package(SQLite3 REQUIRED)
 bid_add_gtest(storage_test
   SOURCES
+    content_hash_test.cc
     sha256_test.cc
     sqlite_cache_basic_test.cc
     sqlite_cache_failure_test.cc
