@@ -25,6 +25,8 @@ add_library(bid_clients STATIC
   transport/grpc_client.cc
   transport/methods.cc
   transport/rest_client.cc
+  transport/rest_cohort.cc
+  transport/rest_http.cc
   transport/retrying_client.cc
   requests/identify_request.cc
   requests/push_request.cc
@@ -45,10 +47,11 @@ add_library(bid_clients STATIC
   ${bid_client_commands})
 # httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen headers that
 # a later file of a shared unity translation unit includes.
-set_source_files_properties(transport/rest_client.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(transport/rest_client.cc transport/rest_cohort.cc transport/rest_http.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 target_include_directories(bid_clients PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bid_clients PUBLIC bid_proto gRPC::grpc++ CLI11::CLI11
+target_link_libraries(bid_clients PUBLIC bid_proto bid_proto_json gRPC::grpc++ CLI11::CLI11
   PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 add_executable(balance-id cli/main.cc)

@@ -57,3 +57,10 @@ target_compile_options(bid_proto PRIVATE -w)
 add_custom_target(bid_protoset DEPENDS ${BID_PROTOSET})
 set(BID_PROTOSET ${BID_PROTOSET} CACHE INTERNAL "balance.v1 descriptor set")
 set(BID_PROTO_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "proto sources")
+
+# bid_proto_json: the canonical proto3 JSON encoder (json/canonical_json.h)
+# the REST server and the clients share.
+add_library(bid_proto_json STATIC json/canonical_json.cc)
+target_include_directories(bid_proto_json PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bid_proto_json PUBLIC protobuf::libprotobuf)
+target_compile_features(bid_proto_json PUBLIC cxx_std_20)

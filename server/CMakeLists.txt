@@ -40,12 +40,11 @@ add_library(bid_server_transport STATIC
   transport/metrics.cc
   transport/json_reference.cc
   transport/json_fast.cc
-  transport/json_encode.cc
   transport/openapi.cc
   transport/grpc_transport.cc
   transport/rest_transport.cc)
 target_link_libraries(bid_server_transport PUBLIC
-  bid_server_service PkgConfig::HTTPLIB simdjson::simdjson OpenSSL::Crypto
+  bid_server_service bid_proto_json PkgConfig::HTTPLIB simdjson::simdjson OpenSSL::Crypto
   OpenSSL::SSL nlohmann_json::nlohmann_json gRPC::grpc++ gRPC::grpc++_reflection)
 
 add_library(bid_server_app STATIC app/config.cc app/server_app.cc)

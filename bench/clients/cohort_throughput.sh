@@ -9,6 +9,7 @@
 # 100 000 subjects per hour needs at that CPU cost (server + client CPU per
 # subject x 100 000 / 3600 s; the server's share alone beside it).
 #   cohort_throughput.sh BUILD_DIR [SUBJECTS=1000] [DIR=/tmp/bid-cohort-bench] [extra cohort flags]
+# TRANSPORT=rest scores through REST (NDJSON ScoreCohort batches) instead.
 set -euo pipefail
 build="$1"; subjects="${2:-1000}"; dir="${3:-/tmp/bid-cohort-bench-$subjects}"; shift $(( $# < 3 ? $# : 3 ))
 if [ ! -s "$dir/manifest.csv" ]; then
@@ -23,13 +24,20 @@ trap 'kill -TERM $server_pid 2>/dev/null; wait $server_pid 2>/dev/null; rm -rf "
 server_pid=$!
 for _ in $(seq 1 300); do [ -s "$work/ports.json" ] && break; sleep 0.1; done
 port="$(sed -n 's/.*"grpc": *\([0-9]*\).*/\1/p' "$work/ports.json")"
+rest_port="$(sed -n 's/.*"rest": *\([0-9]*\).*/\1/p' "$work/ports.json")"
+if [ "${TRANSPORT:-grpc}" = rest ]; then
+  connect=(--rest "http://127.0.0.1:$rest_port")
+else
+  connect=(--grpc "127.0.0.1:$port")
+fi
+echo "transport: ${connect[*]}"
 ticks="$(getconf CLK_TCK)"
 server_cpu() {  # utime + stime of the server process, in seconds
   awk -v hz="$ticks" '{ sub(/^.*\) /, ""); printf "%.2f", ($12 + $13) / hz }' "/proc/$server_pid/stat"
 }
 cpu0="$(server_cpu)"
 start=$(date +%s.%N)
-/usr/bin/time -o "$work/client.time" -f "%U %S" "$build/clients/balance-id" --grpc "127.0.0.1:$port" cohort --manifest "$dir/manifest.csv" \
+/usr/bin/time -o "$work/client.time" -f "%U %S" "$build/clients/balance-id" "${connect[@]}" cohort --manifest "$dir/manifest.csv" \
   --out "$work/out" --progress lines "$@" >"$work/client.log"
 end=$(date +%s.%N)
 cpu1="$(server_cpu)"

@@ -1,5 +1,6 @@
 // balance-id cohort: IdentifySystem for every subject of a manifest or a
-// directory over the ScoreCohort stream, resumable (cohort/runner.h).
+// directory through ScoreCohort (gRPC streams, or NDJSON batches over
+// REST), resumable (cohort/runner.h).
 #include <unistd.h>
 
 #include <filesystem>
@@ -37,7 +38,7 @@ class CohortCommand final : public Command {
     app.add_option("--window", settings_.window, "items in flight over all streams")
         ->check(CLI::Range(1, 1024))
         ->capture_default_str();
-    app.add_option("--streams", settings_.streams, "parallel ScoreCohort streams")
+    app.add_option("--streams", settings_.streams, "parallel ScoreCohort streams (REST: connections)")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     app.add_flag("--keep-errors", keep_errors_, "on resume, do not retry subjects that failed");
@@ -47,9 +48,6 @@ class CohortCommand final : public Command {
 
   int Run(Context& context) override {
     if (manifest_.empty() == dir_.empty()) throw InputError("cohort: give --manifest or --dir");
-    if (!context.global.connection.rest_url.empty()) {
-      throw InputError("cohort: the ScoreCohort stream is gRPC; give --grpc instead of --rest");
-    }
     const std::vector<CohortSubject> subjects =
         manifest_.empty() ? ListCohortDirectory(dir_) : ReadManifest(manifest_);
     settings_.connection = context.global.connection;

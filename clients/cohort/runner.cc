@@ -16,6 +16,7 @@
 #include "clients/io/atomic_file.h"
 #include "clients/io/input_error.h"
 #include "clients/transport/grpc_channel.h"
+#include "clients/transport/rest_cohort.h"
 
 namespace balance::clients {
 namespace {
@@ -55,7 +56,9 @@ class CohortRun {
             Progress& progress, std::deque<size_t> pending)
       : subjects_(subjects), settings_(settings), journal_(journal), progress_(progress),
         queue_(std::move(pending)),
-        stub_(v1::BalanceService::NewStub(MakeGrpcChannel(settings.connection))) {}
+        stub_(settings.connection.rest_url.empty()
+                  ? v1::BalanceService::NewStub(MakeGrpcChannel(settings.connection))
+                  : nullptr) {}
 
   void Run(CohortOutcome* outcome) {
     std::vector<std::thread> workers;
@@ -72,13 +75,18 @@ class CohortRun {
   }
 
  private:
-  // Runs streams until the queue is empty or the retries are spent.
+  // Runs calls (gRPC streams or REST batches) until the queue is empty or
+  // the retries are spent.
   void Worker() {
     int failures = 0;
     double backoff_s = settings_.connection.retry_backoff_s;
+    std::unique_ptr<RestCohortClient> rest;
+    if (!settings_.connection.rest_url.empty()) {
+      rest = std::make_unique<RestCohortClient>(settings_.connection);
+    }
     while (queue_.Size() > 0) {
       std::string error;
-      const size_t answered = StreamOnce(&error);
+      const size_t answered = CallOnce(rest.get(), &error);
       if (error.empty() && queue_.Size() == 0) return;
       if (answered > 0) {
         failures = 0;
@@ -122,6 +130,107 @@ class CohortRun {
     WriteResult(index, "error", error.dump(), JournalEntry{false, code}, "");
   }
 
+  // The subject's request (correlation id "item-<index>"); false after
+  // recording an unreadable recording as the subject's input error.
+  bool MakeItem(size_t index, v1::CohortRequest* request) {
+    request->set_correlation_id("item-" + std::to_string(index));
+    try {
+      const CohortSubject& s = subjects_[index];
+      const TextRecording recording = ReadRecordingFiles(s.files, settings_.read);
+      *request->mutable_identify_system() =
+          settings_.gains ? MakeIdentifyRequest(recording, settings_.identify, s.body_mass_kg, s.body_height_m)
+                          : MakeIdentifyRequest(recording, settings_.identify);
+      return true;
+    } catch (const InputError& e) {
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        ++input_errors_;
+      }
+      RecordError(index, "INVALID_INPUT", e.what(), {});
+      return false;
+    }
+  }
+
+  // Writes the subject's answer; false when it is to be retried
+  // (UNAVAILABLE or RESOURCE_EXHAUSTED).
+  bool Handle(size_t index, const v1::CohortResult& result) {
+    if (result.has_identify_system()) {
+      const auto cache = result.identify_system().metadata().cache();
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        ++ok_;
+        cache_hits_ += cache == v1::CACHE_STATUS_HIT;
+      }
+      WriteResult(index, "response", ToJson(result.identify_system()), JournalEntry{true, ""},
+                  cache == v1::CACHE_STATUS_HIT ? "hit" : cache == v1::CACHE_STATUS_MISS ? "miss" : "");
+      return true;
+    }
+    if (result.has_error() && Retryable(result.error().code())) return false;
+    CallStatus status;
+    status.code = result.has_error() ? CodeName(result.error().code()) : "INTERNAL";
+    status.message = result.has_error() ? result.error().message() : "empty result";
+    if (result.has_error()) {
+      grpc::Status wrapped(static_cast<grpc::StatusCode>(result.error().code()), "",
+                           result.error().SerializeAsString());
+      status.field_violations = Convert(wrapped).field_violations;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++server_errors_;
+    }
+    RecordError(index, status.code, status.message, status.field_violations);
+    return true;
+  }
+
+  // Unanswered items back to the queue; the error of the call, if any.
+  void EndCall(const CallStatus& status, const std::vector<size_t>& again, std::string* error) {
+    queue_.Return(again);
+    if (!status.ok) {
+      *error = status.code + ": " + status.message;
+      std::lock_guard<std::mutex> lock(mu_);
+      last_error_ = *error;
+    } else if (!again.empty()) {
+      *error = "some items were answered UNAVAILABLE or RESOURCE_EXHAUSTED";
+    }
+  }
+
+  // REST when the worker has a REST client (one connection per worker).
+  size_t CallOnce(RestCohortClient* rest, std::string* error) {
+    return rest == nullptr ? StreamOnce(error) : PostBatch(*rest, error);
+  }
+
+  // One POST /v1:scoreCohort of up to window / streams items; returns the
+  // number of items settled (answered, or unreadable and recorded).
+  size_t PostBatch(RestCohortClient& client, std::string* error) {
+    const size_t batch = static_cast<size_t>(std::max(1, settings_.window / std::max(1, settings_.streams)));
+    std::vector<v1::CohortRequest> items;
+    std::map<std::string, size_t> sent;
+    size_t settled = 0, index = 0;
+    while (items.size() < batch && queue_.Take(&index)) {
+      v1::CohortRequest request;
+      if (!MakeItem(index, &request)) {
+        ++settled;
+        continue;
+      }
+      sent[request.correlation_id()] = index;
+      items.push_back(std::move(request));
+    }
+    if (items.empty()) return settled;
+    std::vector<v1::CohortResult> results;
+    const CallStatus status = client.Score(items, &results);
+    std::vector<size_t> again;
+    for (const v1::CohortResult& result : results) {
+      const auto it = sent.find(result.correlation_id());
+      if (it == sent.end()) continue;  // e.g. a line the server could not read
+      ++settled;
+      if (!Handle(it->second, result)) again.push_back(it->second);
+      sent.erase(it);
+    }
+    for (const auto& [id, i] : sent) again.push_back(i);
+    EndCall(status, again, error);
+    return settled;
+  }
+
   // One ScoreCohort call; returns the number of items answered. `error` is
   // set when the stream broke (its unanswered items are back in the queue).
   size_t StreamOnce(std::string* error) {
@@ -147,21 +256,7 @@ class CohortRun {
         }
         if (!queue_.Take(&index)) break;
         v1::CohortRequest request;
-        request.set_correlation_id("item-" + std::to_string(index));
-        try {
-          const CohortSubject& s = subjects_[index];
-          const TextRecording recording = ReadRecordingFiles(s.files, settings_.read);
-          *request.mutable_identify_system() =
-              settings_.gains ? MakeIdentifyRequest(recording, settings_.identify, s.body_mass_kg, s.body_height_m)
-                              : MakeIdentifyRequest(recording, settings_.identify);
-        } catch (const InputError& e) {
-          {
-            std::lock_guard<std::mutex> lock(mu_);
-            ++input_errors_;
-          }
-          RecordError(index, "INVALID_INPUT", e.what(), {});
-          continue;
-        }
+        if (!MakeItem(index, &request)) continue;
         {
           std::lock_guard<std::mutex> lock(mu);
           sent[request.correlation_id()] = index;
@@ -186,32 +281,9 @@ class CohortRun {
       }
       slot_free.notify_all();
       ++answered;
-      if (result.has_identify_system()) {
-        const auto cache = result.identify_system().metadata().cache();
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          ++ok_;
-          cache_hits_ += cache == v1::CACHE_STATUS_HIT;
-        }
-        WriteResult(index, "response", ToJson(result.identify_system()), JournalEntry{true, ""},
-                    cache == v1::CACHE_STATUS_HIT ? "hit" : cache == v1::CACHE_STATUS_MISS ? "miss" : "");
-      } else if (result.has_error() && Retryable(result.error().code())) {
+      if (!Handle(index, result)) {
         std::lock_guard<std::mutex> lock(mu);
         again.push_back(index);
-      } else {
-        CallStatus status;
-        status.code = result.has_error() ? CodeName(result.error().code()) : "INTERNAL";
-        status.message = result.has_error() ? result.error().message() : "empty result";
-        if (result.has_error()) {
-          grpc::Status wrapped(static_cast<grpc::StatusCode>(result.error().code()), "",
-                               result.error().SerializeAsString());
-          status.field_violations = Convert(wrapped).field_violations;
-        }
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          ++server_errors_;
-        }
-        RecordError(index, status.code, status.message, status.field_violations);
       }
     }
     {
@@ -222,14 +294,7 @@ class CohortRun {
     writer.join();
     const CallStatus status = Convert(stream->Finish());
     for (const auto& [id, index] : sent) again.push_back(index);
-    queue_.Return(again);
-    if (!status.ok) {
-      *error = status.code + ": " + status.message;
-      std::lock_guard<std::mutex> lock(mu_);
-      last_error_ = *error;
-    } else if (!again.empty()) {
-      *error = "some items were answered UNAVAILABLE or RESOURCE_EXHAUSTED";
-    }
+    EndCall(status, again, error);
     return answered;
   }
 

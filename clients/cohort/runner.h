@@ -1,7 +1,10 @@
-// Scores a cohort through the ScoreCohort stream: `streams` bidirectional
+// Scores a cohort through ScoreCohort: over gRPC `streams` bidirectional
 // streams (so the server computes on several cores), each with at most
 // `window / streams` items in flight; a stream's writer reads and parses
 // a subject's files only when a slot is free, so memory stays bounded.
+// Over REST (connection.rest_url set) `streams` connections, each posting
+// batches of `window / streams` items as NDJSON (rest_cohort.h) and
+// reading the subjects of the next batch only after an answer.
 // Each answer is written to <out>/subjects/<pseudonym>.json atomically,
 // then recorded in the journal. Items answered UNAVAILABLE or
 // RESOURCE_EXHAUSTED, and items of a broken stream, are retried with
@@ -30,7 +33,8 @@ struct CohortSettings {
   std::string out_dir;
   /// Items in flight over all streams (>= streams).
   int window = 16;
-  /// Parallel ScoreCohort streams (each with its own reader thread).
+  /// Parallel ScoreCohort streams (each with its own reader thread); over
+  /// REST, parallel connections.
   int streams = 4;
   /// Deadline of one stream, s.
   double stream_timeout_s = 24 * 3600.0;

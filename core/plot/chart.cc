@@ -58,13 +58,16 @@ void KeepInside(Ticks* t, double lo, double hi) {
 }
 
 // Cell edges of centres c: midpoints, the ends extended by half a cell.
+// Cells around the sampled nodes, the outer ones halved so the shading
+// ends at the first and last node: nothing is drawn (and no axis extended)
+// where the field was not sampled, e.g. below p = 0 for a grid from 0.
 std::vector<double> CellEdges(const std::vector<double>& c) {
   std::vector<double> e;
   if (c.empty()) return e;
   if (c.size() == 1) return {c[0] - 0.5, c[0] + 0.5};
-  e.push_back(c[0] - 0.5 * (c[1] - c[0]));
+  e.push_back(c[0]);
   for (size_t i = 1; i < c.size(); ++i) e.push_back(0.5 * (c[i - 1] + c[i]));
-  e.push_back(c.back() + 0.5 * (c.back() - c[c.size() - 2]));
+  e.push_back(c.back());
   return e;
 }
 

@@ -19,6 +19,7 @@
 
 #include <google/protobuf/message.h>
 
+#include "proto/json/canonical_json.h"
 #include "server/service/status.h"
 
 namespace balance::server {
@@ -39,9 +40,12 @@ inline Status DecodeJson(std::string_view body,
 /// encoders that must agree value for value (tests/e2e/json_codec_test.cc):
 ///  * EncodeJsonFast: reflection walk writing shortest round-trip doubles
 ///    with std::to_chars, packed `repeated double` straight from the field
-///    (json_encode.cc); well-known types, maps and bytes go to protobuf;
+///    (proto/json/canonical_json.cc, shared with the clients); well-known
+///    types, maps and bytes go to protobuf;
 ///  * EncodeJsonReference: google::protobuf::util::MessageToJsonString.
-std::string EncodeJsonFast(const google::protobuf::Message& message);
+inline std::string EncodeJsonFast(const google::protobuf::Message& message) {
+  return EncodeCanonicalJson(message);
+}
 std::string EncodeJsonReference(const google::protobuf::Message& message);
 /// The REST encoder (fast path).
 inline std::string EncodeJson(const google::protobuf::Message& message) {

@@ -236,10 +236,13 @@ class NdjsonItemStream {
     sink_ = &sink;
     const size_t max_line = ctx_->service->limits().max_request_bytes;
     const bool read = reader([&](const char* data, size_t n) {
+      // Search only the new bytes for '\n': a line of megabytes arrives in
+      // thousands of small reads, and rescanning it each time is quadratic.
+      size_t scan_from = pending_.size();
       pending_.append(data, n);
       size_t begin = 0;
-      for (size_t end; (end = pending_.find('\n', begin)) != std::string::npos;
-           begin = end + 1) {
+      for (size_t end; (end = pending_.find('\n', scan_from)) != std::string::npos;
+           begin = scan_from = end + 1) {
         if (!Answer(std::string_view(pending_).substr(begin, end - begin))) {
           stopped_ = true;
           return false;

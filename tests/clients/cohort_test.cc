@@ -80,12 +80,10 @@ std::vector<nlohmann::json> JournalLines(const std::string& path) {
   return lines;
 }
 
-TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
-  TempDir dir;
-  ServerProcess server(dir.Path(""));
-  ASSERT_TRUE(server.up()) << "balance-id-server did not start";
+// Writes `subjects` simulated subjects under dir and returns the manifest.
+std::string WriteCohort(TempDir& dir, int subjects) {
   std::string manifest = "pseudonym,trials,condition\n";
-  for (int s = 1; s <= kSubjects; ++s) {
+  for (int s = 1; s <= subjects; ++s) {
     char id[16];
     std::snprintf(id, sizeof(id), "S%03d", s);
     std::string trials;
@@ -97,7 +95,31 @@ TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
     }
     manifest += std::string(id) + "," + trials + "," + (s % 2 ? "eyes-open" : "eyes-closed") + "\n";
   }
-  const std::string manifest_path = dir.File("manifest.csv", manifest);
+  return dir.File("manifest.csv", manifest);
+}
+
+// Runs `cohort` and SIGKILLs it once `at_least` of the subjects are in the
+// journal; returns how many were.
+size_t KillPartWay(const std::vector<std::string>& cohort, TempDir& dir, const std::string& journal,
+                   size_t subjects, size_t at_least) {
+  const pid_t pid = testing::Spawn(cohort, dir.Path("run1.out"), dir.Path("run1.err"));
+  if (pid <= 0) return 0;
+  for (int i = 0; i < 6000 && JournalLines(journal).size() < at_least; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  EXPECT_EQ(testing::Wait(pid), 128 + SIGKILL);
+  const size_t done = JournalLines(journal).size();
+  EXPECT_GE(done, at_least);
+  EXPECT_LT(done, subjects) << "run 1 finished before it was killed";
+  return done;
+}
+
+TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
+  TempDir dir;
+  ServerProcess server(dir.Path(""));
+  ASSERT_TRUE(server.up()) << "balance-id-server did not start";
+  const std::string manifest_path = WriteCohort(dir, kSubjects);
   const std::string out = dir.Path("out");
   const std::string journal = out + "/journal.jsonl";
   const std::vector<std::string> cohort = {BALANCE_ID_BIN, "--grpc", server.grpc(), "cohort", "--manifest",
@@ -105,16 +127,8 @@ TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
                                            "--streams", "1", "--progress", "lines"};
 
   // Run 1: SIGKILL once a fifth of the subjects are journaled.
-  const pid_t pid = testing::Spawn(cohort, dir.Path("run1.out"), dir.Path("run1.err"));
-  ASSERT_GT(pid, 0);
-  for (int i = 0; i < 6000 && JournalLines(journal).size() < kSubjects / 5; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(pid, SIGKILL);
-  ASSERT_EQ(testing::Wait(pid), 128 + SIGKILL);
-  const size_t first = JournalLines(journal).size();
-  ASSERT_GE(first, static_cast<size_t>(kSubjects / 5));
-  ASSERT_LT(first, static_cast<size_t>(kSubjects)) << "run 1 finished before it was killed";
+  const size_t first = KillPartWay(cohort, dir, journal, kSubjects, kSubjects / 5);
+  ASSERT_FALSE(HasFailure());
   EXPECT_FALSE(std::filesystem::exists(out + "/summary.csv"));
 
   // Run 2: the same command resumes.
@@ -163,6 +177,66 @@ TEST(CohortTest, ResumesAfterSigkillAndMatchesPerSubjectIdentify) {
         EXPECT_NEAR(std::stod(a), kA[i][j], 0.03) << row.at("pseudonym") << " A(" << i << "," << j << ")";
       }
     }
+  }
+}
+
+// The same cohort command over REST (NDJSON ScoreCohort batches on two
+// connections): killed and resumed like the gRPC run, every value of its
+// summary equal, digit for digit, to a gRPC run of the same manifest.
+TEST(CohortTest, RestBatchesResumeAndGiveTheGrpcSummary) {
+  constexpr int kRestSubjects = 40;
+  TempDir dir;
+  ServerProcess server(dir.Path(""));
+  ASSERT_TRUE(server.up()) << "balance-id-server did not start";
+  const std::string manifest = WriteCohort(dir, kRestSubjects);
+  const std::string rest_out = dir.Path("rest"), grpc_out = dir.Path("grpc");
+  auto command = [&](const std::vector<std::string>& transport, const std::string& out) {
+    std::vector<std::string> c = {BALANCE_ID_BIN};
+    c.insert(c.end(), transport.begin(), transport.end());
+    for (const char* a : {"cohort", "--estimator", "ols", "--window", "4", "--streams", "2", "--progress", "lines"}) {
+      c.push_back(a);
+    }
+    for (const std::string& a : {std::string("--manifest"), manifest, std::string("--out"), out}) c.push_back(a);
+    return c;
+  };
+  const auto rest = command({"--rest", server.rest()}, rest_out);
+  const size_t first = KillPartWay(rest, dir, rest_out + "/journal.jsonl", kRestSubjects, kRestSubjects / 4);
+  ASSERT_FALSE(HasFailure());
+  const RunResult resumed = RunToEnd(rest, dir.Path(""));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("skipped        " + std::to_string(first)), std::string::npos) << resumed.out;
+  EXPECT_EQ(JournalLines(rest_out + "/journal.jsonl").size(), static_cast<size_t>(kRestSubjects));
+
+  const RunResult via_grpc = RunToEnd(command({"--grpc", server.grpc()}, grpc_out), dir.Path(""));
+  ASSERT_EQ(via_grpc.code, 0) << via_grpc.err;
+  auto rest_rows = ReadCsv(Slurp(rest_out + "/summary.csv"));
+  auto grpc_rows = ReadCsv(Slurp(grpc_out + "/summary.csv"));
+  ASSERT_EQ(rest_rows.size(), static_cast<size_t>(kRestSubjects));
+  ASSERT_EQ(grpc_rows.size(), rest_rows.size());
+  for (size_t i = 0; i < rest_rows.size(); ++i) {
+    // The JSON items over REST and the binary ones over gRPC are one
+    // request each: the gRPC run is all cache hits of the REST run.
+    EXPECT_EQ(grpc_rows[i].at("cache"), "hit") << grpc_rows[i].at("pseudonym");
+    rest_rows[i].erase("cache");
+    grpc_rows[i].erase("cache");
+    EXPECT_EQ(rest_rows[i], grpc_rows[i]) << "row " << i;
+  }
+}
+
+// A REST cohort against a server that is not there: every subject left
+// unfinished after the retries, exit code 3, nothing half-written.
+TEST(CohortTest, RestWithoutAServerLeavesEverySubjectUnfinished) {
+  TempDir dir;
+  const std::string manifest = WriteCohort(dir, 2);
+  const std::string out = dir.Path("out");
+  const RunResult r = RunToEnd({BALANCE_ID_BIN, "--rest", "http://127.0.0.1:1", "--retries", "1", "cohort",
+                                "--manifest", manifest, "--out", out, "--progress", "none"},
+                               dir.Path(""));
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("unfinished     2"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("UNAVAILABLE"), std::string::npos) << r.err;
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/subjects")) {
+    ADD_FAILURE() << "unexpected file " << entry.path();
   }
 }
 

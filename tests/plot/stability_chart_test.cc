@@ -103,6 +103,26 @@ TEST(StabilityChartTest, TicksWithUnitsAndShadingOnlyWithAGrid) {
   }
 }
 
+// A gamma_1 grid sampled from p = 0 and d = 0 (as the report requests it)
+// draws no cell, and so no axis, below 0: the first tick is 0 on both axes
+// and the last covers the grid's end (30 and 12 here).
+TEST(StabilityChartTest, AxesEndWhereTheGridWasSampled) {
+  const std::string svg = RenderStabilityChart(Data(true));
+  for (const char* axis : {"x-tick", "y-tick"}) {
+    SCOPED_TRACE(axis);
+    const std::regex tick(std::string("class=\"") + axis + "\"[^>]*>([^<]+)<");
+    std::vector<double> values;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), tick); it != std::sregex_iterator(); ++it) {
+      std::string text = (*it)[1];
+      if (text.rfind("\u2212", 0) == 0) text = "-" + text.substr(std::string("\u2212").size());
+      values.push_back(std::stod(text));
+    }
+    ASSERT_GE(values.size(), 3u);
+    EXPECT_EQ(*std::min_element(values.begin(), values.end()), 0.0);
+    EXPECT_GE(*std::max_element(values.begin(), values.end()), std::string(axis) == "x-tick" ? 30.0 : 12.0);
+  }
+}
+
 TEST(StabilityChartTest, CrowdedLabelsNeverCollide) {
   const std::string svg = RenderStabilityChart(Data(true));
   const std::vector<Box> labels = Matches(

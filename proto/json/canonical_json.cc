@@ -1,6 +1,7 @@
-// Reflection-driven proto3 JSON encoder for REST responses. It writes the
-// canonical mapping that google::protobuf::util::MessageToJsonString writes
-// (checked against it in tests/e2e/json_codec_test.cc): lowerCamelCase
+// Reflection-driven proto3 JSON encoder: the server's REST responses and
+// the clients' JSON request bodies (NDJSON cohort batches, --rest-json). It
+// writes the canonical mapping that google::protobuf::util::MessageToJsonString
+// writes (checked against it in tests/e2e/json_codec_test.cc): lowerCamelCase
 // names, fields at their default value omitted, int64/uint64 as strings,
 // enums as names, NaN/Infinity/-Infinity as strings. Doubles are printed
 // with std::to_chars, the shortest text that parses back to the same double,
@@ -20,9 +21,9 @@
 #include <google/protobuf/reflection.h>
 #include <google/protobuf/util/json_util.h>
 
-#include "server/transport/json_codec.h"
+#include "proto/json/canonical_json.h"
 
-namespace balance::server {
+namespace balance {
 namespace {
 
 namespace pb = google::protobuf;
@@ -226,7 +227,7 @@ class Encoder {
 
 }  // namespace
 
-std::string EncodeJsonFast(const google::protobuf::Message& message) {
+std::string EncodeCanonicalJson(const google::protobuf::Message& message) {
   std::string out;
   // A packed double is 8 bytes on the wire and ~22 characters of JSON: one
   // allocation up front instead of regrowing (and copying) the buffer.
@@ -235,4 +236,4 @@ std::string EncodeJsonFast(const google::protobuf::Message& message) {
   return out;
 }
 
-}  // namespace balance::server
+}  // namespace balance
