@@ -33,7 +33,7 @@ add_library(bid_fuzz_codec STATIC
   ${src}/server/service/assess_csv.cc
   ${src}/server/transport/json_fast.cc
   ${src}/server/transport/json_reference.cc
-  ${src}/server/transport/json_encode.cc)
+  ${src}/proto/json/canonical_json.cc)
 target_link_libraries(bid_fuzz_codec PUBLIC bid_proto simdjson::simdjson
                       nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_library(bid_fuzz_config STATIC ${src}/server/app/config.cc)
