@@ -11,7 +11,7 @@ namespace balance::delay {
 /// the feedback delay tau [s].
 struct DelayedPdPlant {
   double a = 0.0;    ///< [1/s^2], finite and > 0 (eq. 4: a > 0).
-  double tau = 0.0;  ///< [s], finite and > 0.
+  double tau = 0.0;  ///< [s], finite and >= 1e-6.
 
   /// True when a and tau are finite and positive; otherwise writes the field
   /// and the rule it broke to *error (when non-null).

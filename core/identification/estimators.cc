@@ -161,6 +161,14 @@ Estimate EstimateFromAutocorrelation(const Autocorrelation& autocorrelation,
                            "overflowed; rescale the data");
   }
   RequireHMatchesChannels(options, n, function);
+  // Every lag product zero: the trials do not vary once each trial's mean
+  // is removed (constant data), or their products underflow. The pseudo-
+  // inverse would return A = 0 with an infinite condition number, an
+  // "estimate" of nothing.
+  Require((autocorrelation.mean.array() != 0.0).any(), function, Argument("autocorrelation"),
+          "is zero at every lag: the trials do not vary (constant after removing each "
+          "trial's mean, or smaller than ~1e-154 so their products underflow); there is "
+          "nothing to identify");
   const double tol = options.pinv_relative_tolerance;
 
   const internal::RightSolve solve =

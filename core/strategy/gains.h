@@ -39,6 +39,9 @@ struct StrategyGains {
   double decomposition_relative_error = 0.0;
 };
 
+/// Largest sigma ComputeStrategyGains takes: Q ~ sigma^2, K_r ~ sigma.
+inline constexpr double kMaxSigma = 1e6;
+
 /// Solves the CARE of (B.2) with Q = Q(mu, sigma) of eq. (16) through
 /// balance::control::SolveContinuousLqr, and a second one at sigma = 1 for
 /// K1, K2 of eq. (17). Throws InvalidInput for mu outside [0, 1), sigma <= 0

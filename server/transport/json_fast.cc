@@ -7,6 +7,8 @@
 // tests/e2e/json_codec_test.cc); errors name the field path.
 #include <simdjson.h>
 
+#include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -60,6 +62,75 @@ bool FastDecodable(const pb::Descriptor* d, int depth = 0) {
   return memo[d] = ok;
 }
 
+// What a number no double holds (1e400) becomes when the body is patched:
+// a JSON string (written with \u0001 escapes, so no raw request text
+// equals it) that every field refuses by its path.
+constexpr std::string_view kBeyondDouble = "\x01" "beyond the range of a double" "\x01";
+constexpr std::string_view kBeyondDoubleJson = "\"\\u0001beyond the range of a double\\u0001\"";
+
+// simdjson refuses, for the whole body, a number no double holds (1e400)
+// and an integer beyond 64 bits (2^64, -2^63 - 1). Both are valid JSON:
+// the patched copy has the integer as a double ("...0.0", then taken by a
+// double field or refused by an integer field's range, naming it) and the
+// overflowing number as kBeyondDoubleJson. False when nothing needed it.
+bool PatchUnparsableNumbers(std::string_view body, std::string* out) {
+  out->clear();
+  bool patched = false;
+  size_t copied = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < body.size(); ++i) {
+    const char c = body[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      continue;
+    }
+    if (c != '-' && (c < '0' || c > '9')) continue;
+    size_t end = i + 1;
+    while (end < body.size() && (std::isdigit(static_cast<unsigned char>(body[end])) ||
+                                 body[end] == '.' || body[end] == 'e' || body[end] == 'E' ||
+                                 body[end] == '+' || body[end] == '-')) {
+      ++end;
+    }
+    const std::string token(body.substr(i, end - i));
+    const bool integer = token.find_first_of(".eE") == std::string::npos;
+    const double value = std::strtod(token.c_str(), nullptr);
+    const bool overflow = std::isinf(value);
+    // Beyond what simdjson reads as an integer: uint64 for a positive,
+    // int64 for a negative one (decided on the digits, not the rounded value).
+    bool wide_integer = false;
+    if (integer && !overflow) {
+      const char* first = token.data();
+      const char* last = first + token.size();
+      if (token[0] == '-') {
+        int64_t unused = 0;
+        wide_integer = std::from_chars(first, last, unused).ec == std::errc::result_out_of_range;
+      } else {
+        uint64_t unused = 0;
+        wide_integer = std::from_chars(first, last, unused).ec == std::errc::result_out_of_range;
+      }
+    }
+    if (overflow || wide_integer) {
+      out->append(body.substr(copied, i - copied));
+      if (overflow) {
+        out->append(kBeyondDoubleJson);
+      } else {
+        out->append(token);
+        out->append(".0");
+      }
+      copied = end;
+      patched = true;
+    }
+    i = end - 1;
+  }
+  if (patched) out->append(body.substr(copied));
+  return patched;
+}
+
 class Decoder {
  public:
   Status Error(const std::string& path, const std::string& rule) {
@@ -109,6 +180,7 @@ class Decoder {
     if (!v.get_double().get(*out)) return Status::Ok();
     std::string_view s;
     if (v.get_string().get(s)) return Error(path, "expected a number");
+    if (s == kBeyondDouble) return Error(path, "is beyond the range of a double");
     if (s == "NaN") { *out = std::numeric_limits<double>::quiet_NaN(); return Status::Ok(); }
     if (s == "Infinity") { *out = std::numeric_limits<double>::infinity(); return Status::Ok(); }
     if (s == "-Infinity") { *out = -std::numeric_limits<double>::infinity(); return Status::Ok(); }
@@ -170,6 +242,7 @@ class Decoder {
         return FromDouble(dbl, path, range, si, ui);
       case dom::element_type::STRING: {
         std::string tmp(v.get_string().value_unsafe());
+        if (tmp == kBeyondDouble) return Error(path, "is beyond the range of a double");
         if (tmp.empty() || std::isspace(static_cast<unsigned char>(tmp[0]))) {
           return Error(path, "expected an integer");
         }
@@ -269,7 +342,7 @@ class Decoder {
       }
       case FD::CPPTYPE_STRING: {
         std::string_view s;
-        if (v.get_string().get(s)) return Error(path, "expected a string");
+        if (v.get_string().get(s) || s == kBeyondDouble) return Error(path, "expected a string");
         r->SetString(m, f, std::string(s));
         return Status::Ok();
       }
@@ -318,7 +391,7 @@ class Decoder {
           break;
         case FD::CPPTYPE_STRING: {
           std::string_view sv;
-          if (ev.get_string().get(sv)) return Error(path, "expected strings");
+          if (ev.get_string().get(sv) || sv == kBeyondDouble) return Error(path, "expected strings");
           r->AddString(m, f, std::string(sv));
           break;
         }
@@ -376,7 +449,18 @@ Status DecodeJsonFast(std::string_view body, pb::Message* out) {
   Decoder decoder;
   dom::element root;
   Status s;
-  if (auto e = parser.parse(buffer.data(), buffer.size(), false).get(root)) {
+  auto e = parser.parse(buffer.data(), buffer.size(), false).get(root);
+  if (e == simdjson::NUMBER_ERROR) {
+    // Rare: parse a patched copy, so the number's field is named.
+    thread_local std::string patched;
+    if (PatchUnparsableNumbers(body, &patched)) {
+      buffer.reserve(patched.size() + simdjson::SIMDJSON_PADDING);
+      buffer.assign(patched);
+      e = parser.parse(buffer.data(), buffer.size(), false).get(root);
+    }
+    if (patched.capacity() > (8u << 20)) std::string().swap(patched);
+  }
+  if (e) {
     s = decoder.Syntax(e);
   } else {
     s = decoder.Message(root, out, "", 0);

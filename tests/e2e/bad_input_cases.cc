@@ -228,6 +228,11 @@ std::vector<MessageCase> MessageCases() {
           for (int k = 0; k < 4; ++k) t->add_data(k);
         }
       }, kInvalid, "recording.trials", "at most 10000"),
+      Make<I>("constant data", id, Identify, [](I* r) { FillData(r->mutable_recording(), 0.25); },
+              kInvalid, "recording.trials", "zero at every lag"),
+      Make<I>("denormal data", id, Identify,
+              [](I* r) { FillData(r->mutable_recording(), kDenormal); },
+              kInvalid, "recording.trials", "zero at every lag"),
       Make<I>("jackknife of one trial", id, Identify, [](I* r) {
         r->mutable_recording()->mutable_trials()->DeleteSubrange(1, 2);
         r->set_jackknife(true);
@@ -309,6 +314,10 @@ std::vector<MessageCase> MessageCases() {
               kInvalid, "trials[0].tilt_rad", "ends before the fit window"),
       Make<F>("constant tilt", fit, DampedReleaseRecovery, [](F* r) { FillTilt(r, 0.01); },
               kInvalid, "trials[0].tilt_rad", ""),
+      Make<F>("exploding tilt", fit, DampedReleaseRecovery, [](F* r) {
+        double x = 1e-3;
+        for (double& v : *r->mutable_trials(0)->mutable_tilt_rad()) v = (x = std::min(x * 2, 1e300));
+      }, kInvalid, "trials[0].tilt_rad", ""),
       Make<F>("unknown direction", fit, DampedReleaseRecovery,
               [](F* r) { r->mutable_trials(0)->set_direction(static_cast<v1::PushDirection>(9)); },
               kInvalid, "trials[0].direction", "unknown enum value"),
@@ -316,6 +325,8 @@ std::vector<MessageCase> MessageCases() {
       // AnalyzeDelayStability
       Make<D>("absurd tau 1e300", delay, Delay, [](D* r) { r->set_tau_s(1e300); },
               kInvalid, "tau_s", "a * tau^2 must be <"),
+      Make<D>("denormal tau", delay, Delay, [](D* r) { r->set_tau_s(kDenormal); },
+              kInvalid, "tau_s", ""),
       Make<D>("NaN tau", delay, Delay, [](D* r) { r->set_tau_s(kNaN); },
               kInvalid, "tau_s", "finite"),
       Make<D>("negative tau", delay, Delay, [](D* r) { r->set_tau_s(-0.2); },
@@ -349,6 +360,8 @@ std::vector<MessageCase> MessageCases() {
       // AnalyzeStrategies
       Make<K>("negative mu", kuo, Strategies, [](K* r) { r->set_mu(-0.1); },
               kInvalid, "mu", "0 <= mu < 1"),
+      Make<K>("absurd sigma 1e300", kuo, Strategies, [](K* r) { r->set_sigma(1e300); },
+              kInvalid, "sigma", "(0, 1e6]"),
       Make<K>("NaN mu", kuo, Strategies, [](K* r) { r->set_mu(kNaN); },
               kInvalid, "mu", "0 <= mu < 1"),
       Make<K>("duration 601 s", kuo, Strategies, [](K* r) { r->set_duration_s(601); },
@@ -419,13 +432,16 @@ std::vector<RestCase> RestCases() {
       {"two objects", id, json, valid + valid, 400, bad, "body", ""},
       {"number overflows a double", id, json,
        "{\"recording\":{\"channelCount\":1,\"samplePeriodS\":1e400}}", 400, bad,
-       "body", "malformed JSON"},
+       "recording.sample_period_s", "beyond the range of a double"},
+      {"number overflows a double in an array", id, json,
+       "{\"recording\":{\"channelCount\":1,\"samplePeriodS\":0.01,\"trials\":[{\"data\":[1,-1e999]}]}}",
+       400, bad, "recording.trials[0].data", "beyond the range of a double"},
       {"negative channel count", id, json, "{\"recording\":{\"channelCount\":-1}}", 400, bad,
        "recording.channel_count", ""},
       {"fractional channel count", id, json, "{\"recording\":{\"channelCount\":2.5}}", 400, bad,
        "recording.channel_count", ""},
       {"channel count 2^64", id, json, "{\"recording\":{\"channelCount\":18446744073709551616}}",
-       400, bad, "body", "malformed JSON"},
+       400, bad, "recording.channel_count", "integer in range"},
       {"boolean for a number", id, json, "{\"maxLag\":true}", 400, bad, "max_lag", ""},
       {"invalid UTF-8 in a string", id, json,
        "{\"recording\":{\"channelNames\":[\"\xc3\x28\xff\"]}}", 400, bad, "", ""},

@@ -394,5 +394,60 @@ TEST(JsonEncode, LargeResponseRoundTripsThroughTheFastDecoder) {
   ExpectEncodersAgree(sim);
 }
 
+// Every magnitude a double takes, written by the encoder and read back by
+// the fast decoder: powers of two from 2^-1074 to 2^1023, 1e300, the
+// largest finite double and the neighbours of 1e±308.
+TEST(JsonEncode, DoublesOfEveryMagnitudeRoundTripThroughTheFastDecoder) {
+  balance::v1::FitDelayedPdRequest request;
+  auto* tilt = request.add_trials()->mutable_tilt_rad();
+  for (int e = -1074; e <= 1023; ++e) tilt->Add(std::ldexp(1.0, e));
+  for (double x = 1e-3; x < 1e300; x *= 2) tilt->Add(x);
+  for (double x : {1e300, -1e300, std::numeric_limits<double>::max(), 1e308, 1e-308,
+                   std::nextafter(1e308, 0.0), 2.2250738585072014e-308}) {
+    tilt->Add(x);
+  }
+  balance::v1::FitDelayedPdRequest back;
+  const auto s = DecodeJsonFast(server::EncodeJson(request), &back);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(back.trials(0).tilt_rad_size(), tilt->size());
+  for (int i = 0; i < tilt->size(); ++i) {
+    ASSERT_EQ(back.trials(0).tilt_rad(i), tilt->Get(i)) << "element " << i;
+  }
+}
+
+// Valid JSON numbers simdjson refuses for a whole body: integers beyond 64
+// bits are read as doubles for a double field (as protobuf's parser reads
+// them), and 1e999 is refused by its field's path, never as "body".
+TEST(JsonCodec, IntegersBeyond64BitsAndNumbersBeyondADouble) {
+  const std::string wide =
+      R"({"recording":{"channelCount":1,"trials":[{"data":[18446744073709551616,-9223372036854775809,1e-400,"x"]}]}})";
+  balance::v1::IdentifySystemRequest fast, reference;
+  // A string in a string-free array: both refuse the body, at the same field.
+  EXPECT_FALSE(DecodeJsonFast(wide, &fast).ok());
+  const std::string numbers =
+      R"({"recording":{"channelCount":1,"trials":[{"data":[18446744073709551616,-9223372036854775809,1e-400]}]}})";
+  const auto decoded = DecodeJsonFast(numbers, &fast);
+  ASSERT_TRUE(decoded.ok()) << decoded.message();
+  ASSERT_TRUE(DecodeJsonReference(numbers, &reference).ok());
+  EXPECT_EQ(fast.SerializeAsString(), reference.SerializeAsString());
+  ASSERT_EQ(fast.recording().trials(0).data_size(), 3);
+  EXPECT_EQ(fast.recording().trials(0).data(0), 0x1p64);
+  EXPECT_EQ(fast.recording().trials(0).data(1), -0x1p63);
+  EXPECT_EQ(fast.recording().trials(0).data(2), 0.0);
+
+  const auto beyond = DecodeJsonFast(R"({"recording":{"samplePeriodS":-1e999}})", &fast);
+  ASSERT_FALSE(beyond.ok());
+  ASSERT_EQ(beyond.violations().size(), 1u);
+  EXPECT_EQ(beyond.violations()[0].field, "recording.sample_period_s");
+  // The patch is only for numbers: the same text inside a string is a string.
+  balance::v1::IdentifySystemRequest named;
+  ASSERT_TRUE(DecodeJsonFast(R"({"recording":{"channelNames":["1e999"]}})", &named).ok());
+  EXPECT_EQ(named.recording().channel_names(0), "1e999");
+  // A string field given such a number is refused by name too.
+  const auto as_string = DecodeJsonFast(R"({"recording":{"channelNames":[1e999]}})", &named);
+  ASSERT_FALSE(as_string.ok());
+  EXPECT_EQ(as_string.violations()[0].field, "recording.channel_names");
+}
+
 }  // namespace
 }  // namespace balance::e2e

@@ -7,6 +7,7 @@
 
 #include "core/common/eigen_decompositions.h"
 #include "core/identification/autocorrelation.h"
+#include "core/common/check.h"
 #include "core/identification/estimators.h"
 #include "simulate.h"
 
@@ -256,6 +257,38 @@ TEST(Diagnostics, FewSamplesRankAndConditioning) {
   const Estimate ill = EstimateOls(collinear, {});
   EXPECT_TRUE(ill.diagnostics.HasWarning(WarningCode::kIllConditionedLagStack))
       << ill.diagnostics.BriefReport();
+}
+
+// Nothing varies: constant trials (zero after mean removal) and trials of
+// 1e-200 (products underflow to 0) leave every lag product zero. Both CR
+// and OLS refuse them on the autocorrelation (the request's trials) rather
+// than return A = 0 with an infinite condition number; one constant
+// channel among varying ones is still an estimate, with the rank warning.
+TEST(Diagnostics, NoVariationAtAllIsRefusedOneConstantChannelWarns) {
+  LinearSystemSpec spec{KnownA4(), {}, 1.0, 0.1};
+  const TrialSet varying = SimulateTrials(spec, 3, 2000, 23);
+  for (double level : {0.25, 1e-200}) {
+    SCOPED_TRACE(level);
+    TrialSet flat = varying;
+    for (auto& trial : flat.trials) {
+      trial.setConstant(level);
+      if (level < 1e-100) trial.col(0).setLinSpaced(level, 2 * level);  // varies, but underflows
+    }
+    for (bool ols : {false, true}) {
+      try {
+        ols ? EstimateOls(flat, {}) : EstimateCr(flat, {});
+        ADD_FAILURE() << "expected InvalidInput";
+      } catch (const InvalidInput& e) {
+        EXPECT_EQ(e.argument(), "autocorrelation");
+        EXPECT_NE(std::string(e.what()).find("zero at every lag"), std::string::npos) << e.what();
+      }
+    }
+  }
+  TrialSet one_flat = varying;
+  for (auto& trial : one_flat.trials) trial.col(2).setConstant(0.25);
+  const Estimate partial = EstimateCr(one_flat, {});
+  EXPECT_TRUE(partial.diagnostics.HasWarning(WarningCode::kRankDeficient));
+  EXPECT_TRUE(partial.A.allFinite());
 }
 
 TEST(Diagnostics, BriefReportNamesMethodAndWarnings) {

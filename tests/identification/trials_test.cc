@@ -114,16 +114,14 @@ TEST(TrialValidation, OverflowingProductsAreANumericalFailure) {
   EXPECT_THROW(EstimateOls(set, {}), NumericalFailure);
 }
 
-TEST(TrialValidation, ConstantTrialsDoNotCrash) {
-  // After mean removal every R(k) is 0: rank 0, A = 0, flagged, no throw.
+TEST(TrialValidation, ConstantTrialsAreRefused) {
+  // After mean removal every R(k) is 0: nothing to identify. Refused as
+  // invalid input on the autocorrelation, not answered with A = 0.
   TrialSet set;
   set.trials = {Eigen::MatrixXd::Constant(40, 2, 3.0),
                 Eigen::MatrixXd::Constant(30, 2, -1.0)};
-  const Estimate e = EstimateCr(set, {});
-  EXPECT_EQ(e.diagnostics.rank, 0);
-  EXPECT_TRUE(e.A.isZero(0.0));
-  EXPECT_TRUE(e.diagnostics.HasWarning(WarningCode::kRankDeficient));
-  EXPECT_TRUE(e.diagnostics.HasWarning(WarningCode::kIllConditionedLagStack));
+  EXPECT_THROW(EstimateCr(set, {}), InvalidInput);
+  EXPECT_THROW(EstimateOls(set, {}), InvalidInput);
 }
 
 TEST(TrialValidation, InconsistentAutocorrelationIsRejected) {
