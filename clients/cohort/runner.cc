@@ -200,7 +200,8 @@ class CohortRun {
   }
 
   // One POST /v1:scoreCohort of up to window / streams items; returns the
-  // number of items settled (answered, or unreadable and recorded).
+  // number of items settled for good (answered, or unreadable and
+  // recorded); items answered UNAVAILABLE or RESOURCE_EXHAUSTED go back.
   size_t PostBatch(RestCohortClient& client, std::string* error) {
     const size_t batch = static_cast<size_t>(std::max(1, settings_.window / std::max(1, settings_.streams)));
     std::vector<v1::CohortRequest> items;
@@ -222,8 +223,11 @@ class CohortRun {
     for (const v1::CohortResult& result : results) {
       const auto it = sent.find(result.correlation_id());
       if (it == sent.end()) continue;  // e.g. a line the server could not read
-      ++settled;
-      if (!Handle(it->second, result)) again.push_back(it->second);
+      if (Handle(it->second, result)) {
+        ++settled;
+      } else {
+        again.push_back(it->second);
+      }
       sent.erase(it);
     }
     for (const auto& [id, i] : sent) again.push_back(i);
@@ -231,7 +235,8 @@ class CohortRun {
     return settled;
   }
 
-  // One ScoreCohort call; returns the number of items answered. `error` is
+  // One ScoreCohort call; returns the number of items answered for good (a
+  // retry answer is not progress, so the back-off grows). `error` is
   // set when the stream broke (its unanswered items are back in the queue).
   size_t StreamOnce(std::string* error) {
     grpc::ClientContext context;
@@ -280,8 +285,9 @@ class CohortRun {
         --in_flight;
       }
       slot_free.notify_all();
-      ++answered;
-      if (!Handle(index, result)) {
+      if (Handle(index, result)) {
+        ++answered;  // progress only for good: a retry answer is none
+      } else {
         std::lock_guard<std::mutex> lock(mu);
         again.push_back(index);
       }
