@@ -7,6 +7,7 @@
 // tests/e2e/json_codec_test.cc); errors name the field path.
 #include <simdjson.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cerrno>
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <limits>
 #include <unordered_map>
+#include <vector>
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/reflection.h>
@@ -151,11 +153,20 @@ class Decoder {
     if (v.get_object().get(obj)) return Error(path, "expected a JSON object");
     const pb::Descriptor* d = m->GetDescriptor();
     const pb::Reflection* r = m->GetReflection();
+    // A field given twice (as "cacheKey" and "cache_key", or one name
+    // repeated) is refused: JSON leaves duplicate names undefined, and
+    // decoders disagree on which one wins (protobuf's keeps the first
+    // value when the second is null).
+    std::vector<const FD*> seen;
     for (dom::key_value_pair kv : obj) {
       const FD* f = FindField(d, kv.key);
       const std::string fpath =
           (path.empty() ? "" : path + ".") + (f ? f->name() : std::string(kv.key));
       if (f == nullptr) return Error(fpath, "unknown field of " + d->full_name());
+      if (std::find(seen.begin(), seen.end(), f) != seen.end()) {
+        return Error(fpath, "is given more than once");
+      }
+      seen.push_back(f);
       if (kv.value.is_null()) {
         r->ClearField(m, f);
         continue;

@@ -443,6 +443,8 @@ std::vector<RestCase> RestCases() {
       {"channel count 2^64", id, json, "{\"recording\":{\"channelCount\":18446744073709551616}}",
        400, bad, "recording.channel_count", "integer in range"},
       {"boolean for a number", id, json, "{\"maxLag\":true}", 400, bad, "max_lag", ""},
+      {"field given twice", id, json, "{\"maxLag\":3,\"max_lag\":null}", 400, bad, "max_lag",
+       "more than once"},
       {"invalid UTF-8 in a string", id, json,
        "{\"recording\":{\"channelNames\":[\"\xc3\x28\xff\"]}}", 400, bad, "", ""},
       {"lone surrogate escape", "/v1:lookupResult", json,

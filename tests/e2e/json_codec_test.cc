@@ -449,5 +449,23 @@ TEST(JsonCodec, IntegersBeyond64BitsAndNumbersBeyondADouble) {
   EXPECT_EQ(as_string.violations()[0].field, "recording.channel_names");
 }
 
+// One field twice, by either name: refused by the fast decoder (found by
+// json_decode_fuzz: protobuf keeps the first value when the second is
+// null, the fast decoder took the last).
+TEST(JsonCodec, AFieldGivenTwiceIsRefusedByName) {
+  balance::v1::LookupResultRequest r;
+  for (const char* body : {R"({"cacheKey":"a","cache_key":null})", R"({"cacheKey":"a","cacheKey":"b"})"}) {
+    const auto s = DecodeJsonFast(body, &r);
+    ASSERT_FALSE(s.ok()) << body;
+    ASSERT_EQ(s.violations().size(), 1u);
+    EXPECT_EQ(s.violations()[0].field, "cache_key");
+    EXPECT_NE(s.violations()[0].description.find("more than once"), std::string::npos);
+  }
+  balance::v1::IdentifySystemRequest nested;
+  const auto s = DecodeJsonFast(R"({"recording":{"channelCount":1,"channel_count":2}})", &nested);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.violations()[0].field, "recording.channel_count");
+}
+
 }  // namespace
 }  // namespace balance::e2e

@@ -36,6 +36,7 @@ add_library(bid_fuzz_codec STATIC
   ${src}/proto/json/canonical_json.cc)
 target_link_libraries(bid_fuzz_codec PUBLIC bid_proto simdjson::simdjson
                       nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_include_directories(bid_fuzz_codec PUBLIC ${src})
 add_library(bid_fuzz_config STATIC ${src}/server/app/config.cc)
 target_link_libraries(bid_fuzz_config PUBLIC CLI11::CLI11)
 target_include_directories(bid_fuzz_config PUBLIC ${src})

@@ -18,15 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto reference = balance::fuzz::NewRequest(data[0]);
   const bool fast_ok = balance::server::DecodeJsonFast(body, fast.get()).ok();
   const bool reference_ok = balance::server::DecodeJsonReference(body, reference.get()).ok();
-  if (fast_ok && reference_ok &&
-      !google::protobuf::util::MessageDifferencer::Equivalent(*fast, *reference)) {
+  if (fast_ok && reference_ok && !balance::fuzz::SameValues(*fast, *reference)) {
     std::abort();  // the two decoders disagree on an accepted body
   }
   if (fast_ok) {
     // What the server echoes back must decode to the same message.
     auto again = balance::fuzz::NewRequest(data[0]);
     if (!balance::server::DecodeJsonFast(balance::server::EncodeJson(*fast), again.get()).ok() ||
-        !google::protobuf::util::MessageDifferencer::Equivalent(*fast, *again)) {
+        !balance::fuzz::SameValues(*fast, *again)) {
       std::abort();
     }
   }

@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string json = balance::server::EncodeJson(*request);
   auto again = balance::fuzz::NewRequest(data[0]);
   if (!balance::server::DecodeJsonFast(json, again.get()).ok()) return 0;  // e.g. depth limit
-  // NaN != NaN: compare the bytes, which are equal when the values are.
-  if (again->SerializeAsString() != request->SerializeAsString()) std::abort();
+  // Values, not bytes: a NaN payload (any binary NaN) becomes JSON's one
+  // "NaN", and -0 is read back as 0.
+  if (!balance::fuzz::SameValues(*again, *request)) std::abort();
   return 0;
 }
