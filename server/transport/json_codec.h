@@ -11,7 +11,8 @@
 // Both accept the proto3 JSON mapping: lowerCamelCase or original field
 // names, numbers or strings for numeric fields ("NaN", "Infinity",
 // "-Infinity" for doubles — rejected later by validation with a field
-// path), enum names or numbers, null as default. Unknown fields are errors.
+// path), enum names or numbers, null as default. Unknown fields and a field
+// given twice (by either name) are errors.
 #pragma once
 
 #include <string>
