@@ -15,8 +15,8 @@ bool DelayedPdPlant::IsValid(std::string* error) const {
   if (!(a > 0.0)) return fail("a must be > 0 (eq. 4: a = (m g h - k_t)/J_A > 0)");
   if (!std::isfinite(tau)) return fail("tau must be finite");
   if (!(tau > 0.0)) return fail("tau must be > 0");
-  // The gains scale as 1/tau^2 (p* and d* of the fastest decay): below a
-  // microsecond they leave the double range long before tau reaches 0.
+  // The gains scale as 1/tau^2 (p* and d* of the fastest decay) and overflow
+  // near tau = 1e-154 s; a microsecond keeps them far inside the range.
   if (!(tau >= 1e-6)) return fail("tau must be >= 1e-6 s (the gains scale as 1/tau^2)");
   // Keep the dimensionless numbers a tau^2 representable and meaningful.
   if (!(a * tau * tau < 1e6)) return fail("a * tau^2 must be < 1e6");

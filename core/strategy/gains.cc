@@ -66,8 +66,9 @@ StrategyGains ComputeStrategyGains(const StrategySpace& space, double mu,
   RequireValid(options, "ComputeStrategyGains");
   Require(std::isfinite(mu) && mu >= 0.0 && mu < 1.0, "ComputeStrategyGains",
           Argument("mu"), "must satisfy 0 <= mu < 1 (eq. 16)");
-  // Q scales as sigma^2 and K_r as sigma: beyond 1e6 the gains (and the
-  // delay margin and simulation built on them) leave the double range.
+  // Q scales as sigma^2 and K_r as sigma; sigma = 1e300 overflowed the
+  // gains (and the delay margin and simulation built on them). 1e6 keeps
+  // them far inside the double range.
   Require(std::isfinite(sigma) && sigma > 0.0 && sigma <= kMaxSigma, "ComputeStrategyGains",
           Argument("sigma"), "must be in (0, 1e6] (eq. 16)");
   Require(AllFinite(space.A_r), "ComputeStrategyGains", Argument("space.A_r"),

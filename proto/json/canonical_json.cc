@@ -56,11 +56,10 @@ char* WriteDouble(char* p, double d) {
   // Shortest round-trip text, except that a whole number of 2^63 or more
   // is written in exponent form: the shortest form of 2^64 is 20 digits,
   // which JSON parsers that read integers as 64-bit (simdjson) refuse.
-  if (std::isfinite(d)) {
-    const auto format = std::fabs(d) >= 0x1p63 ? std::chars_format::scientific : std::chars_format{};
-    return format == std::chars_format{} ? std::to_chars(p, p + kMaxDoubleChars, d).ptr
-                                         : std::to_chars(p, p + kMaxDoubleChars, d, format).ptr;
+  if (std::isfinite(d) && std::fabs(d) >= 0x1p63) {
+    return std::to_chars(p, p + kMaxDoubleChars, d, std::chars_format::scientific).ptr;
   }
+  if (std::isfinite(d)) return std::to_chars(p, p + kMaxDoubleChars, d).ptr;
   const char* text = std::isnan(d) ? "\"NaN\"" : d > 0 ? "\"Infinity\"" : "\"-Infinity\"";
   const std::size_t n = std::strlen(text);
   std::memcpy(p, text, n);
