@@ -6,11 +6,14 @@
 // does next). Also the Prieto sway measures of one 9000 x 2 trial. Run on
 // one core:  taskset -c 0 ./bench_imu --benchmark_repetitions=5
 // (the two-thread DeriveSwayStates needs both: taskset -c 0,1).
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 
 #include "core/control/dip_simulator.h"
 #include "core/control/lee_paper_case.h"
 #include "core/identification/estimators.h"
+#include "core/imu/accelerometer_tilt.h"
 #include "core/imu/sway_measures.h"
 #include "core/imu/sway_states.h"
 #include "core/imu/synthetic_imu.h"
@@ -72,6 +75,30 @@ void BM_CopyPass(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CopyPass)->Unit(benchmark::kMicrosecond);
+
+// The accelerometer tilt of one 9000-sample trial (two planes) by
+// AccelerometerTilt against the same-run baseline of std::atan2 per sample.
+void BM_AccelerometerTilt(benchmark::State& state) {
+  const Eigen::MatrixXd& f = Recording().trials[0].sensors[1].acceleration;
+  for (auto _ : state) {
+    Eigen::MatrixXd tilt = AccelerometerTilt(f);
+    benchmark::DoNotOptimize(tilt.data());
+  }
+}
+BENCHMARK(BM_AccelerometerTilt)->Unit(benchmark::kMicrosecond);
+
+void BM_Atan2Baseline(benchmark::State& state) {
+  const Eigen::MatrixXd& f = Recording().trials[0].sensors[1].acceleration;
+  for (auto _ : state) {
+    Eigen::MatrixXd tilt(f.rows(), 2);
+    for (Eigen::Index k = 0; k < f.rows(); ++k) {
+      tilt(k, 0) = std::atan2(-f(k, 0), f(k, 2));
+      tilt(k, 1) = std::atan2(-f(k, 1), f(k, 2));
+    }
+    benchmark::DoNotOptimize(tilt.data());
+  }
+}
+BENCHMARK(BM_Atan2Baseline)->Unit(benchmark::kMicrosecond);
 
 // Argument: ImuOptions::threads (1: the library default; 2: the service's).
 // With 2, CPU time counts only the calling thread: read the wall time.

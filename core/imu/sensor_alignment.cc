@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "core/imu/accelerometer_tilt.h"
+
 namespace balance::imu {
 
 StillnessStatistics ComputeStillness(const Eigen::Ref<const Eigen::MatrixXd>& acceleration,
@@ -17,12 +19,17 @@ StillnessStatistics ComputeStillness(const Eigen::Ref<const Eigen::MatrixXd>& ac
   const auto gyro = angular_rate.middleRows(start, length);
   s.mean_acceleration = acc.colwise().mean().transpose();
   s.mean_angular_rate = gyro.colwise().mean().transpose();
-  const Eigen::VectorXd magnitude = acc.rowwise().norm();
+  // Column by column (row-wise reductions of a column-major N x 3 are not
+  // vectorised).
+  const Eigen::ArrayXd magnitude =
+      (acc.col(0).array().square() + acc.col(1).array().square() + acc.col(2).array().square()).sqrt();
   const double mean_magnitude = magnitude.mean();
-  s.acceleration_magnitude_sd =
-      std::sqrt((magnitude.array() - mean_magnitude).square().mean());
-  s.angular_rate_rms = std::sqrt(
-      (gyro.rowwise() - s.mean_angular_rate.transpose()).rowwise().squaredNorm().mean());
+  s.acceleration_magnitude_sd = std::sqrt((magnitude - mean_magnitude).square().mean());
+  const Eigen::Vector3d& m = s.mean_angular_rate;
+  s.angular_rate_rms = std::sqrt(((gyro.col(0).array() - m(0)).square() +
+                                  (gyro.col(1).array() - m(1)).square() +
+                                  (gyro.col(2).array() - m(2)).square())
+                                     .mean());
   return s;
 }
 
@@ -71,6 +78,7 @@ Eigen::Vector3d ResidualGyroBias(const Eigen::Ref<const Eigen::MatrixXd>& specif
                                  int length) {
   if (length < 3) return Eigen::Vector3d::Zero();
   // Integrate with the rectangle rule of the filter (theta_k = theta_{k-1} + dt_k w_k).
+  const Eigen::MatrixXd acc_tilt = AccelerometerTilt(specific_force.middleRows(start, length));
   double t = 0.0, int_ap = 0.0, int_ml = 0.0;
   double st = 0.0, stt = 0.0, sd_ap = 0.0, sd_ml = 0.0, std_ap = 0.0, std_ml = 0.0;
   for (int k = start; k < start + length; ++k) {
@@ -79,8 +87,8 @@ Eigen::Vector3d ResidualGyroBias(const Eigen::Ref<const Eigen::MatrixXd>& specif
       int_ap += step(k) * angular_rate(k, 1);
       int_ml -= step(k) * angular_rate(k, 0);
     }
-    const double d_ap = int_ap - std::atan2(-specific_force(k, 0), specific_force(k, 2));
-    const double d_ml = int_ml - std::atan2(-specific_force(k, 1), specific_force(k, 2));
+    const double d_ap = int_ap - acc_tilt(k - start, 0);
+    const double d_ml = int_ml - acc_tilt(k - start, 1);
     st += t;
     stt += t * t;
     sd_ap += d_ap;

@@ -36,12 +36,58 @@ double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
+// The points that can be vertices of the convex hull: Akl & Toussaint's
+// (1978) throw-away step. The extremes in the eight directions 0, 45, ...,
+// 315 degrees span a convex octagon (in that counter-clockwise order);
+// a point strictly inside it is inside the hull and cannot be a vertex.
+// A sway path is a dense cloud, so this keeps a few percent of the samples
+// for the O(n log n) hull. Points on the octagon's boundary are kept.
+std::vector<Eigen::Vector2d> HullCandidates(const Eigen::VectorXd& ap, const Eigen::VectorXd& ml) {
+  const Eigen::Index n = ap.size();
+  // Directions (cos, sin) up to a positive factor, counter-clockwise.
+  constexpr double kDirections[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1},
+                                        {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  Eigen::Index extreme[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double best[8];
+  for (int d = 0; d < 8; ++d) best[d] = kDirections[d][0] * ap(0) + kDirections[d][1] * ml(0);
+  for (Eigen::Index k = 1; k < n; ++k) {
+    for (int d = 0; d < 8; ++d) {
+      const double v = kDirections[d][0] * ap(k) + kDirections[d][1] * ml(k);
+      if (v > best[d]) {
+        best[d] = v;
+        extreme[d] = k;
+      }
+    }
+  }
+  std::vector<Eigen::Vector2d> octagon;
+  for (int d = 0; d < 8; ++d) {
+    const Eigen::Vector2d p(ap(extreme[d]), ml(extreme[d]));
+    if (octagon.empty() || p != octagon.back()) octagon.push_back(p);
+  }
+  while (octagon.size() > 1 && octagon.back() == octagon.front()) octagon.pop_back();
+  std::vector<Eigen::Vector2d> kept;
+  const std::size_t edges = octagon.size();
+  if (edges < 3) {  // a degenerate octagon has no inside
+    for (Eigen::Index k = 0; k < n; ++k) kept.emplace_back(ap(k), ml(k));
+    return kept;
+  }
+  octagon.push_back(octagon.front());  // edge e runs from vertex e to e + 1
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Vector2d p(ap(k), ml(k));
+    bool inside = true;
+    for (std::size_t e = 0; inside && e < edges; ++e) {
+      inside = Cross(octagon[e], octagon[e + 1], p) > 0.0;
+    }
+    if (!inside) kept.push_back(p);
+  }
+  return kept;
+}
+
 // Largest distance between two points: the diameter of the convex hull
-// (Andrew's monotone chain), checked pairwise over the hull's vertices,
-// which are few for a sway path.
+// (Andrew's monotone chain on the hull candidates), checked pairwise over
+// the hull's vertices, which are few for a sway path.
 double Diameter(const Eigen::VectorXd& ap, const Eigen::VectorXd& ml) {
-  std::vector<Eigen::Vector2d> p(ap.size());
-  for (Eigen::Index k = 0; k < ap.size(); ++k) p[k] = Eigen::Vector2d(ap(k), ml(k));
+  std::vector<Eigen::Vector2d> p = HullCandidates(ap, ml);
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -74,10 +120,11 @@ struct WelchPlan {
     const int L = segment_samples;
     for (int k = 0; k < L; ++k) window(k) = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * k / L);
     window_power = window.squaredNorm();
+    fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   }
   Eigen::VectorXd window;
   double window_power = 0.0;
-  Eigen::FFT<double> fft;
+  Eigen::FFT<double> fft;  // with HalfSpectrum: bins 0 .. L/2 only, as the PSD needs
 };
 
 Eigen::VectorXd WelchPsdWith(WelchPlan* plan, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -208,7 +255,13 @@ SwayMeasures ComputeSwayMeasures(const Eigen::Ref<const Eigen::MatrixXd>& sample
   m.ap.path_length = PathLength1d(ap);
   m.ml.path_length = PathLength1d(ml);
   double path = 0.0;
-  for (Eigen::Index k = 1; k < n; ++k) path += std::hypot(ap(k) - ap(k - 1), ml(k) - ml(k - 1));
+  for (Eigen::Index k = 1; k < n; ++k) {
+    const double dx = ap(k) - ap(k - 1), dy = ml(k) - ml(k - 1);
+    const double squared = dx * dx + dy * dy;
+    // hypot's care against overflow and underflow costs ~4x a square root;
+    // it is needed only where the squares leave the normal range.
+    path += squared < 1e300 && squared > 1e-300 ? std::sqrt(squared) : std::hypot(dx, dy);
+  }
   m.resultant.path_length = path;
   for (AxisSwayMeasures* axis : {&m.ap, &m.ml, &m.resultant}) {
     axis->mean_velocity = axis->path_length / m.duration_s;

@@ -22,7 +22,9 @@ std::string SensorPath(int trial, int sensor) {
 
 // First row with a non-finite entry, or -1.
 Eigen::Index FirstNonFiniteRow(const Eigen::MatrixXd& m) {
-  if (m.allFinite()) return -1;  // one vectorised pass; rows only on failure
+  // x - x is 0 for finite x and NaN otherwise, so one vectorised sum finds
+  // any (allFinite's early-exit loop is not vectorised); rows only on failure.
+  if ((m.array() - m.array()).sum() == 0.0) return -1;
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     if (!m.row(r).allFinite()) return r;
   }
@@ -195,6 +197,17 @@ struct CalibratedSensor {
   Eigen::VectorXd step;
 };
 
+// Row k of the result is R v_k for row v_k of an N x 3 matrix, i.e. v R^T,
+// as three column combinations (a GEMM call for an inner size of 3 spends
+// its time packing).
+Eigen::MatrixXd RotateRows(const Eigen::Ref<const Eigen::MatrixXd>& v, const Eigen::Matrix3d& r) {
+  Eigen::MatrixXd out(v.rows(), 3);
+  for (int j = 0; j < 3; ++j) {
+    out.col(j) = r(j, 0) * v.col(0) + r(j, 1) * v.col(1) + r(j, 2) * v.col(2);
+  }
+  return out;
+}
+
 CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j, Eigen::Index n,
                                  double dt, const ImuOptions& options,
                                  std::vector<ImuWarning>* warnings) {
@@ -257,9 +270,8 @@ CalibratedSensor CalibrateSensor(const ImuSensorRecording& sensor, int i, int j,
   cal.still_acceleration_magnitude_sd = still.acceleration_magnitude_sd;
   cal.still_angular_rate_rms = still.angular_rate_rms;
 
-  out.force.noalias() = *si.acceleration * cal.sensor_to_segment.transpose();
-  out.rate.noalias() =
-      (si.angular_rate->rowwise() - cal.gyro_bias.transpose()) * cal.sensor_to_segment.transpose();
+  out.force = RotateRows(*si.acceleration, cal.sensor_to_segment);
+  out.rate = RotateRows(si.angular_rate->rowwise() - cal.gyro_bias.transpose(), cal.sensor_to_segment);
   const Eigen::Vector3d residual =
       ResidualGyroBias(out.force, out.rate, si.step, window.start, window.length);
   out.rate.rowwise() -= residual.transpose();

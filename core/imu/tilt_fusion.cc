@@ -3,35 +3,45 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/imu/accelerometer_tilt.h"
+
 namespace balance::imu {
 namespace {
 
 // The AP and ML planes, filtered together: their recurrences are
 // independent, so one loop over both lets the CPU overlap the latency of
-// one plane's theta chain with the other's. Each plane's arithmetic is
-// exactly that of a pass of its own.
+// one plane's theta chain with the other's.
 constexpr int kPlanes = 2;
 
-// One complementary-filter pass over both planes, forward (direction +1) or
-// backward (-1) in time, plane p starting from start[p] at its first sample.
-void Pass(const double* const acc_tilt[kPlanes], const double* const rate[kPlanes],
-          const double* step, Eigen::Index n, double tau, const double start[kPlanes],
-          int direction, double* const out[kPlanes]) {
-  const Eigen::Index first = direction > 0 ? 0 : n - 1;
+// One complementary-filter pass over both planes, in time order (forward)
+// or reversed (backward), plane p starting from start[p] at its first
+// sample. The filter step
+//   theta_k = theta_acc,k + alpha (theta_{k-1} + dt rate_k - theta_acc,k)
+// is rewritten as theta_k = alpha theta_{k-1} + offset_k, with
+//   offset_k = alpha dt rate_k + (1 - alpha) theta_acc,k
+// computed for all k beforehand (vectorised), so the serial chain is one
+// multiplication and one addition per sample instead of four operations.
+// Backward, theta_k follows theta_{k+1} with the increment of step k + 1
+// negated: alpha = alpha_{k+1}, offset_k = -alpha_{k+1} dt_{k+1} rate_{k+1}
+// + (1 - alpha_{k+1}) theta_acc,k.
+void Pass(const double* const offset[kPlanes], const double* gain, Eigen::Index n,
+          const double start[kPlanes], bool forward, double* const out[kPlanes]) {
   double theta[kPlanes];
-  for (int p = 0; p < kPlanes; ++p) {
-    theta[p] = start[p];
-    out[p][first] = theta[p];
+  for (int p = 0; p < kPlanes; ++p) theta[p] = start[p];
+  if (forward) {
+    for (int p = 0; p < kPlanes; ++p) out[p][0] = theta[p];
+    for (Eigen::Index k = 1; k < n; ++k) {
+      for (int p = 0; p < kPlanes; ++p) {
+        theta[p] = gain[k] * theta[p] + offset[p][k];
+        out[p][k] = theta[p];
+      }
+    }
+    return;
   }
-  for (Eigen::Index i = 1; i < n; ++i) {
-    const Eigen::Index k = direction > 0 ? i : n - 1 - i;
-    // theta_k - theta_{k-1} = step(k) rate(k) in both directions.
-    const Eigen::Index later = direction > 0 ? k : k + 1;
-    const double dt = step[later];
-    const double alpha = tau / (tau + dt);
+  for (int p = 0; p < kPlanes; ++p) out[p][n - 1] = theta[p];
+  for (Eigen::Index k = n - 2; k >= 0; --k) {
     for (int p = 0; p < kPlanes; ++p) {
-      const double predicted = theta[p] + direction * dt * rate[p][later];
-      theta[p] = acc_tilt[p][k] + alpha * (predicted - acc_tilt[p][k]);
+      theta[p] = gain[k + 1] * theta[p] + offset[p][k];
       out[p][k] = theta[p];
     }
   }
@@ -41,23 +51,38 @@ void Pass(const double* const acc_tilt[kPlanes], const double* const rate[kPlane
 // its start-up error is that of the converged filter, not of one sample;
 // with zero_phase averaged with a backward pass started where the forward
 // pass ends (the same edge trick as forward-backward filtering).
-void FusePlanes(const double* const acc_tilt[kPlanes], const double* const rate[kPlanes],
-                const double* step, Eigen::Index n, const FusionOptions& options,
+void FusePlanes(const Eigen::MatrixXd& acc_tilt, const Eigen::Ref<const Eigen::MatrixXd>& rates,
+                const double* step_data, Eigen::Index n, const FusionOptions& options,
                 double* const out[kPlanes]) {
+  const Eigen::Map<const Eigen::ArrayXd> step(step_data, n);
   const double tau = options.time_constant_s;
-  Eigen::MatrixXd backward(n, kPlanes);
-  double* const back[kPlanes] = {backward.col(0).data(), backward.col(1).data()};
+  const Eigen::ArrayXd alpha = tau / (tau + step);
+  const Eigen::ArrayXd one_minus_alpha = step / (tau + step);  // without cancellation
+  Eigen::MatrixXd forward_offsets(n, kPlanes), backward_offsets(n, kPlanes);
+  for (int p = 0; p < kPlanes; ++p) {
+    const Eigen::ArrayXd turn = alpha * step * rates.col(p).array();
+    forward_offsets.col(p).array() = turn + one_minus_alpha * acc_tilt.col(p).array();
+    if (n > 1) {
+      backward_offsets.col(p).head(n - 1).array() =
+          one_minus_alpha.tail(n - 1) * acc_tilt.col(p).head(n - 1).array() - turn.tail(n - 1);
+    }
+    backward_offsets(n - 1, p) = 0.0;  // unused: the backward start
+  }
+  const double* const forward[kPlanes] = {forward_offsets.col(0).data(), forward_offsets.col(1).data()};
+  const double* const backward[kPlanes] = {backward_offsets.col(0).data(), backward_offsets.col(1).data()};
+  Eigen::MatrixXd back_pass(n, kPlanes);
+  double* const back[kPlanes] = {back_pass.col(0).data(), back_pass.col(1).data()};
   double start[kPlanes];
-  for (int p = 0; p < kPlanes; ++p) start[p] = acc_tilt[p][n - 1];
-  Pass(acc_tilt, rate, step, n, tau, start, -1, back);
+  for (int p = 0; p < kPlanes; ++p) start[p] = acc_tilt(n - 1, p);
+  Pass(backward, alpha.data(), n, start, false, back);
   for (int p = 0; p < kPlanes; ++p) start[p] = back[p][0];
-  Pass(acc_tilt, rate, step, n, tau, start, +1, out);
+  Pass(forward, alpha.data(), n, start, true, out);
   if (!options.zero_phase) return;
   for (int p = 0; p < kPlanes; ++p) start[p] = out[p][n - 1];
-  Pass(acc_tilt, rate, step, n, tau, start, -1, back);
+  Pass(backward, alpha.data(), n, start, false, back);
   for (int p = 0; p < kPlanes; ++p) {
     Eigen::Map<Eigen::VectorXd> o(out[p], n);
-    o = 0.5 * (o + backward.col(p));
+    o = 0.5 * (o + back_pass.col(p));
   }
 }
 
@@ -70,18 +95,12 @@ Eigen::MatrixXd FuseTilt(const Eigen::Ref<const Eigen::MatrixXd>& specific_force
   const Eigen::Index n = specific_force.rows();
   Eigen::MatrixXd out(n, 4);
   if (n == 0) return out;
-  Eigen::MatrixXd acc(n, kPlanes);  // accelerometer tilt, AP and ML
-  for (Eigen::Index k = 0; k < n; ++k) {
-    acc(k, 0) = std::atan2(-specific_force(k, 0), specific_force(k, 2));
-    acc(k, 1) = std::atan2(-specific_force(k, 1), specific_force(k, 2));
-    out(k, 2) = angular_rate(k, 1);
-    out(k, 3) = -angular_rate(k, 0);
-  }
-  const double* const acc_tilt[kPlanes] = {acc.col(0).data(), acc.col(1).data()};
-  const double* const rate[kPlanes] = {out.col(2).data(), out.col(3).data()};
+  const Eigen::MatrixXd acc = AccelerometerTilt(specific_force);  // AP and ML
+  out.col(2) = angular_rate.col(1);
+  out.col(3) = -angular_rate.col(0);
   double* const tilt[kPlanes] = {out.col(0).data(), out.col(1).data()};
   // Ref<const VectorXd> has unit inner stride (it copies anything else).
-  FusePlanes(acc_tilt, rate, step.data(), n, options, tilt);
+  FusePlanes(acc, out.rightCols(2), step.data(), n, options, tilt);
   return out;
 }
 
@@ -95,11 +114,25 @@ Eigen::MatrixXd AngularAcceleration(const Eigen::Ref<const Eigen::MatrixXd>& ang
   time(0) = 0.0;
   for (Eigen::Index k = 1; k < n; ++k) time(k) = time(k - 1) + step(k);
   const Eigen::Index h = options.angular_acceleration_half_window;
-  for (Eigen::Index k = 0; k < n; ++k) {
+  // alpha_k = (w_b - w_a) / (t_b - t_a), a = max(0, k - h), b = min(n - 1, k + h):
+  // whole columns where the window fits, one row at a time near the ends.
+  auto row_at = [&](Eigen::Index k) {
     const Eigen::Index a = std::max<Eigen::Index>(0, k - h);
     const Eigen::Index b = std::min<Eigen::Index>(n - 1, k + h);
     alpha.row(k) = (angular_rate.row(b) - angular_rate.row(a)) / (time(b) - time(a));
+  };
+  const Eigen::Index interior = n - 2 * h;  // rows h .. n - 1 - h
+  if (interior <= 0) {
+    for (Eigen::Index k = 0; k < n; ++k) row_at(k);
+    return alpha;
   }
+  const Eigen::ArrayXd span = time.tail(interior).array() - time.head(interior).array();
+  for (int c = 0; c < 3; ++c) {
+    alpha.col(c).segment(h, interior).array() =
+        (angular_rate.col(c).tail(interior).array() - angular_rate.col(c).head(interior).array()) / span;
+  }
+  for (Eigen::Index k = 0; k < h; ++k) row_at(k);
+  for (Eigen::Index k = n - h; k < n; ++k) row_at(k);
   return alpha;
 }
 
@@ -108,14 +141,13 @@ Eigen::MatrixXd LeverArmAcceleration(const Eigen::Ref<const Eigen::MatrixXd>& an
                                      double height) {
   const Eigen::Index n = angular_rate.rows();
   Eigen::MatrixXd a(n, 3);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double ax = angular_acceleration(k, 0), ay = angular_acceleration(k, 1);
-    const double wx = angular_rate(k, 0), wy = angular_rate(k, 1), wz = angular_rate(k, 2);
-    // alpha x [0,0,h] = h [ay, -ax, 0]; w x (w x s) = h [wx wz, wy wz, -(wx^2 + wy^2)].
-    a(k, 0) = height * (ay + wx * wz);
-    a(k, 1) = height * (-ax + wy * wz);
-    a(k, 2) = -height * (wx * wx + wy * wy);
-  }
+  const auto ax = angular_acceleration.col(0).array(), ay = angular_acceleration.col(1).array();
+  const auto wx = angular_rate.col(0).array(), wy = angular_rate.col(1).array(),
+             wz = angular_rate.col(2).array();
+  // alpha x [0,0,h] = h [ay, -ax, 0]; w x (w x s) = h [wx wz, wy wz, -(wx^2 + wy^2)].
+  a.col(0).array() = height * (ay + wx * wz);
+  a.col(1).array() = height * (-ax + wy * wz);
+  a.col(2).array() = -height * (wx * wx + wy * wy);
   return a;
 }
 

@@ -1,5 +1,6 @@
 bid_add_gtest(imu_tests
   SOURCES
+    accelerometer_tilt_test.cc
     bad_input_test.cc
     dip_end_to_end_test.cc
     parallel_trials_test.cc

@@ -249,6 +249,44 @@ TEST(SwayMeasures, MatchesIndependentImplementationOnRandomSway) {
   ExpectMatches(ComputeSwayMeasures(x, 0.01, o), Compute(x, 0.01, 300, 0.0, 50.0), 1e-9);
 }
 
+// The resultant range (the path's diameter; the hull is built from the
+// points left by the octagon throw-away) against every pair of points, on
+// clouds whose hulls differ: Gaussian, uniform in a square (many points
+// near its edges), on a circle (every point a hull vertex), a segment
+// (collinear, a degenerate octagon), a few distinct points repeated, and
+// a cloud with one far outlier. Exact up to the rounding of one distance.
+TEST(SwayMeasures, ResultantRangeIsThePairwiseMaximumOnAnyCloud) {
+  std::mt19937_64 rng(2024);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const int n = 1500;
+  for (int shape = 0; shape < 6; ++shape) {
+    for (int rep = 0; rep < 4; ++rep) {
+      Eigen::MatrixXd x(n, 2);
+      for (int k = 0; k < n; ++k) {
+        const double angle = 2.0 * std::numbers::pi * unit(rng);
+        switch (shape) {
+          case 0: x.row(k) << gauss(rng), 0.3 * gauss(rng); break;
+          case 1: x.row(k) << unit(rng), unit(rng); break;
+          case 2: x.row(k) << std::cos(angle), std::sin(angle); break;
+          case 3: { const double t = unit(rng); x.row(k) << 2.0 * t, -0.5 * t; } break;
+          case 4: x.row(k) << static_cast<double>(k % 3), static_cast<double>((k / 3) % 2); break;
+          default: x.row(k) << 0.01 * gauss(rng), 0.01 * gauss(rng); break;
+        }
+      }
+      if (shape == 5) x.row(n / 2) << 3.0, -2.0;  // one far outlier
+      const SwayMeasures m = ComputeSwayMeasures(x, 0.01, SwayMeasureOptions{});
+      const Eigen::MatrixXd c = x.rowwise() - x.colwise().mean();  // detrend = kMean
+      double best = 0.0;
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) best = std::max(best, (c.row(i) - c.row(j)).squaredNorm());
+      }
+      EXPECT_NEAR(m.resultant.range, std::sqrt(best), 1e-14 * std::sqrt(best))
+          << "shape " << shape << " rep " << rep;
+    }
+  }
+}
+
 TEST(SwayMeasures, LinearDetrendRemovesARamp) {
   // A ramp plus a unit sinusoid over T = 10 periods: after the linear
   // detrend the sinusoid is left minus its own least-squares line, whose
