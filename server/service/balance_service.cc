@@ -41,12 +41,11 @@ balance::v1::RequestOptions* MutableOptions(pb::Message* request) {
 // -0.0 becomes +0.0 in every double and float field, nested messages
 // included: the JSON decoder reads "-0" as the integer 0 while the binary
 // path keeps the sign, and both must be one request with one cache key and
-// one result. (x == 0 is true for both zeros; assigning 0 clears the sign.)
+// one result. x + 0 is +0 for both zeros and x for every other value (in
+// the default rounding mode), and the loop vectorises.
 template <class T>
 void ClearSignedZeros(pb::RepeatedField<T>* values) {
-  for (T& x : *values) {
-    if (x == 0) x = 0;
-  }
+  for (T& x : *values) x += T(0);
 }
 
 void CanonicalizeSignedZeros(pb::Message* message, int depth = 0) {
