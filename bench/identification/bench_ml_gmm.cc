@@ -48,19 +48,27 @@ void BM_Gmm(benchmark::State& state) {
 }
 BENCHMARK(BM_Gmm)->ArgName("jackknife")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Default options (converged, tolerance 1e-6); em_steps = E-steps used.
+// Converged (tolerance 1e-6) with each acceleration: 0 = Anderson, 1 =
+// SQUAREM, 2 = quasi-Newton; em_steps = E-steps used, log_likelihood of
+// the estimate (the accelerations reach the same maximum: compare).
 void BM_Ml(benchmark::State& state) {
   MlOptions options;
   options.compute_standard_errors = false;
+  const MlAcceleration kinds[] = {MlAcceleration::kAnderson, MlAcceleration::kSquarem,
+                                  MlAcceleration::kQuasiNewton};
+  options.acceleration = kinds[state.range(0)];
   int steps = 0;
+  double log_likelihood = 0;
   for (auto _ : state) {
     const MlEstimate e = EstimateMl(Data(), options);
     steps = e.summary.iterations;
+    log_likelihood = e.summary.log_likelihood;
     benchmark::DoNotOptimize(e.A.data());
   }
   state.counters["em_steps"] = steps;
+  state.counters["log_likelihood"] = log_likelihood;
 }
-BENCHMARK(BM_Ml)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ml)->ArgName("acceleration")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // A fixed budget of E-steps: time per E-step (one filter + smoother pass
 // over the 45000 samples) = this / em_steps.

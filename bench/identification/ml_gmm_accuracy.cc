@@ -4,7 +4,7 @@
 // 19-20) over seeds, with the floor: OLS on the noise-free states of the
 // same seed (the simulator draws v even when sigma_v = 0, so sigma_v = 0
 // with the same seed gives the same states). Prints Markdown.
-//   ./ml_gmm_accuracy [seeds=5]
+//   ./ml_gmm_accuracy [seeds=5 [cell]]   (cell: 0-3, one row of the table)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +53,10 @@ int main(int argc, char** argv) {
   auto ms_since = [](clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   };
-  for (const Cell& cell : cells) {
+  const int only = argc > 2 ? std::atoi(argv[2]) : -1;
+  for (int index = 0; index < 4; ++index) {
+    if (only >= 0 && index != only) continue;
+    const Cell& cell = cells[index];
     const control::LeePaperCase c = control::MakeLeePaperCase(cell.c);
     Stat cr, gmm, ml, floor;
     double steps = 0;

@@ -183,6 +183,15 @@ void TrialPass(const SteadyState& ss, const MatrixXd& z, MatrixXd& xf,
   quad += q;
 }
 
+// The DIP's 4-channel pass, cloned per instruction set: a 4 x 4 matrix-
+// vector product is one AVX2 register per column (with FMA) against two
+// SSE2 registers, and the pass is the whole cost of an E-step. The clones
+// differ from the baseline only by FMA rounding (~1e-16 relative).
+__attribute__((target_clones("avx512f", "avx2", "default"), flatten)) void TrialPass4(
+    const SteadyState& ss, const MatrixXd& z, MatrixXd& xf, Moments& mo, double& quad) {
+  TrialPass<4>(ss, z, xf, mo, quad);
+}
+
 // E-step over every trial (zt[i] is n x N_i, column t = z_t).
 Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
               MatrixXd& scratch) {
@@ -198,7 +207,7 @@ Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
     switch (n) {
       case 1: TrialPass<1>(ss, z, scratch, mo, quad); break;
       case 2: TrialPass<2>(ss, z, scratch, mo, quad); break;
-      case 4: TrialPass<4>(ss, z, scratch, mo, quad); break;
+      case 4: TrialPass4(ss, z, scratch, mo, quad); break;
       case 6: TrialPass<6>(ss, z, scratch, mo, quad); break;
       default: TrialPass<Eigen::Dynamic>(ss, z, scratch, mo, quad); break;
     }
@@ -340,6 +349,135 @@ struct LogPacking : PackingScales {
   }
 };
 
+// E[a x^T], E[a a^T] and E[x x^T] of the model's innovation regression
+// a = F x + u (structured: a = S^+ (x+ - T0 x); general: a = x+, F = A).
+struct RegressionMoments {
+  MatrixXd eax, eaa, exx;
+};
+
+RegressionMoments Regression(const Moments& mo, const Structure& st) {
+  RegressionMoments m;
+  m.exx = mo.s00;
+  if (st.structured) {
+    const MatrixXd d10 = mo.s10 - st.t0 * mo.s00;
+    const MatrixXd d11 = mo.s11 - st.t0 * mo.s10.transpose() - mo.s10 * st.t0.transpose() +
+                         st.t0 * mo.s00 * st.t0.transpose();
+    m.eax = st.s_pinv * d10;
+    m.eaa = st.s_pinv * d11 * st.s_pinv.transpose();
+  } else {
+    m.eax = mo.s10;
+    m.eaa = mo.s11;
+  }
+  return m;
+}
+
+// Unconstrained coordinates for the quasi-Newton ascent: F scaled by its
+// start size; Sigma_u (or Q) = scale L L^T by its Cholesky factor L with a
+// log diagonal; log r_i relative to the start. Every vector is a valid
+// parameter set (positive variances, positive-definite noise).
+struct CholeskyPacking : PackingScales {
+  using PackingScales::PackingScales;
+
+  Eigen::Index Size(const Params& shape) const {
+    const Eigen::Index k = shape.noise.rows();
+    return shape.f.size() + k * (k + 1) / 2 + shape.r.size();
+  }
+  VectorXd Pack(const Params& th) const {
+    VectorXd v(Size(th));
+    Eigen::Index o = 0;
+    for (Eigen::Index i = 0; i < th.f.size(); ++i) v(o++) = th.f.data()[i] / f_scale;
+    const MatrixXd l = Eigen::LLT<MatrixXd>(Symmetric(th.noise) / noise_scale).matrixL();
+    for (Eigen::Index c = 0; c < l.cols(); ++c) {
+      for (Eigen::Index r = c; r < l.rows(); ++r) v(o++) = r == c ? std::log(l(r, c)) : l(r, c);
+    }
+    for (Eigen::Index i = 0; i < th.r.size(); ++i) v(o++) = std::log(th.r(i) / r_scale(i));
+    return v;
+  }
+  MatrixXd Factor(const VectorXd& v, const Params& shape, Eigen::Index offset) const {
+    const Eigen::Index k = shape.noise.rows();
+    MatrixXd l = MatrixXd::Zero(k, k);
+    for (Eigen::Index c = 0; c < k; ++c) {
+      for (Eigen::Index r = c; r < k; ++r) {
+        const double x = v(offset++);
+        l(r, c) = r == c ? std::exp(std::clamp(x, -350.0, 350.0)) : x;
+      }
+    }
+    return l;
+  }
+  Params Unpack(const VectorXd& v, const Params& shape) const {
+    Params th = shape;
+    Eigen::Index o = 0;
+    for (Eigen::Index i = 0; i < th.f.size(); ++i) th.f.data()[i] = f_scale * v(o++);
+    const MatrixXd l = Factor(v, shape, o);
+    o += l.rows() * (l.rows() + 1) / 2;
+    th.noise = noise_scale * l * l.transpose();
+    for (Eigen::Index i = 0; i < th.r.size(); ++i) {
+      th.r(i) = r_scale(i) * std::exp(std::clamp(v(o++), -700.0, 700.0));
+    }
+    return th;
+  }
+
+  // The log-likelihood's gradient in these coordinates, by Fisher's
+  // identity: the gradient of EM's Q(theta' | theta) at theta' = theta,
+  //   dQ/dF = Sigma^-1 (E[a x^T] - F E[x x^T]),
+  //   dQ/dSigma = Sigma^-1 (C - T Sigma) Sigma^-1 / 2,
+  //     C = E[(a - F x)(a - F x)^T],
+  //   dQ/dlog r_i = (res_i / r_i - N) / 2,
+  // from the E-step moments that EM's M-step uses.
+  VectorXd Gradient(const Params& th, const Moments& mo, const Structure& st,
+                    const VectorXd& v) const {
+    const RegressionMoments m = Regression(mo, st);
+    const Eigen::LLT<MatrixXd> noise(Symmetric(th.noise));
+    const MatrixXd gf = noise.solve(m.eax - th.f * m.exx);
+    const MatrixXd c = m.eaa - th.f * m.eax.transpose() - m.eax * th.f.transpose() +
+                       th.f * m.exx * th.f.transpose();
+    const MatrixXd inner = noise.solve(c - mo.transitions * th.noise);
+    const MatrixXd gs = 0.5 * Symmetric(noise.solve(inner.transpose()));
+    VectorXd g(v.size());
+    Eigen::Index o = 0;
+    for (Eigen::Index i = 0; i < gf.size(); ++i) g(o++) = gf.data()[i] * f_scale;
+    const MatrixXd l = Factor(v, th, o);
+    const MatrixXd gl = 2.0 * noise_scale * gs * l;  // d/dL of tr(G L L^T) terms
+    for (Eigen::Index cidx = 0; cidx < l.cols(); ++cidx) {
+      for (Eigen::Index r = cidx; r < l.rows(); ++r) {
+        g(o++) = r == cidx ? gl(r, cidx) * l(r, cidx) : gl(r, cidx);
+      }
+    }
+    for (Eigen::Index i = 0; i < th.r.size(); ++i) {
+      g(o++) = 0.5 * (mo.residual(i) / th.r(i) - mo.samples);
+    }
+    return g;
+  }
+
+  // Inverse of the complete-data information (minus the Hessian of Q) in
+  // these coordinates, as the quasi-Newton start: with it the first step is
+  // close to an EM step, and the updates then learn the missing
+  // information EM is slow along. F block: E[x x^T] (x) Sigma^-1 exactly;
+  // the Cholesky block: its diagonal at Q's maximum (2T on a log diagonal,
+  // T off it, for unit-scaled noise); log r_i: N / 2.
+  MatrixXd InverseCompleteInformation(const Params& th, const Moments& mo) const {
+    const Eigen::Index nf = th.f.size(), k = th.noise.rows();
+    const Eigen::Index nl = k * (k + 1) / 2, nr = th.r.size();
+    MatrixXd h = MatrixXd::Zero(nf + nl + nr, nf + nl + nr);
+    const MatrixXd sigma = Symmetric(th.noise);
+    // (E[x x^T] (x) Sigma^-1)^-1 = E[x x^T]^-1 (x) Sigma, for column-major vec(F).
+    const MatrixXd exx_inv = Eigen::LLT<MatrixXd>(mo.s00).solve(MatrixXd::Identity(mo.s00.rows(), mo.s00.cols()));
+    for (Eigen::Index a = 0; a < exx_inv.rows(); ++a) {
+      for (Eigen::Index b = 0; b < exx_inv.cols(); ++b) {
+        h.block(a * k, b * k, k, k) = exx_inv(a, b) * sigma / (f_scale * f_scale);
+      }
+    }
+    Eigen::Index o = nf;
+    for (Eigen::Index c = 0; c < k; ++c) {
+      for (Eigen::Index r = c; r < k; ++r, ++o) {
+        h(o, o) = 1.0 / ((r == c ? 2.0 : 1.0) * mo.transitions);
+      }
+    }
+    for (Eigen::Index i = 0; i < nr; ++i, ++o) h(o, o) = 2.0 / mo.samples;
+    return h;
+  }
+};
+
 using internal::SpectralRadius;
 
 struct EmResult {
@@ -367,6 +505,7 @@ class Em {
     out.theta = theta;
     out.iterations = 1;
     switch (options.acceleration) {
+      case MlAcceleration::kQuasiNewton: RunQuasiNewton(options, mo, out); break;
       case MlAcceleration::kAnderson: RunAnderson(options, mo, out); break;
       case MlAcceleration::kSquarem: RunSquarem(options, mo, out); break;
       case MlAcceleration::kNone: RunSquarem(options, mo, out, false); break;
@@ -376,6 +515,112 @@ class Em {
   }
 
  private:
+  // BFGS ascent of the log-likelihood (Lange 1995's quasi-Newton
+  // acceleration of EM): the gradient by Fisher's identity from each
+  // E-step, the inverse Hessian started at the inverse complete-data
+  // information and updated from successive gradients, a backtracking
+  // (Armijo) line search on the log-likelihood. Every evaluation is one
+  // E-step. A step that finds no ascent is replaced by an EM step, which
+  // always ascends, and the Hessian restarted.
+  void RunQuasiNewton(const MlOptions& options, Moments& mo, EmResult& out) {
+    const CholeskyPacking packing(out.theta);
+    Params& theta = out.theta;
+    int& used = out.iterations;
+    VectorXd v = packing.Pack(theta);
+    VectorXd g = packing.Gradient(theta, mo, st_, v);
+    MatrixXd h = packing.InverseCompleteInformation(theta, mo);
+    while (used < options.max_iterations) {
+      VectorXd d = h * g;
+      if (!(g.dot(d) > 0.0)) {  // not an ascent direction: restart the Hessian
+        h = packing.InverseCompleteInformation(theta, mo);
+        d = h * g;
+      }
+      const double slope = g.dot(d);
+      // The step's predicted gain is slope / 2: below gain_tolerance the
+      // maximum is reached as closely as the likelihood can tell.
+      if (0.5 * slope <= options.gain_tolerance) {
+        out.converged = true;
+        return;
+      }
+      bool accepted = false;
+      double step = 1.0;
+      Params trial;
+      Moments trial_mo;
+      VectorXd trial_v;
+      // Backtracking: the maximiser of the quadratic through the start
+      // (value, slope) and the failed point, kept within [0.1, 0.5] of the
+      // failed step; an unstable or degenerate trial point halves it.
+      for (int back = 0; back < 6 && used < options.max_iterations; ++back) {
+        trial_v = v + step * d;
+        trial = packing.Unpack(trial_v, theta);
+        trial.r = trial.r.cwiseMax(fl_.r);
+        if (!(SpectralRadius(st_.A(trial)) < 1.0) || !Evaluate(trial, &trial_mo)) {
+          step *= 0.5;
+          continue;
+        }
+        ++used;
+        const double gain = trial_mo.log_likelihood - mo.log_likelihood;
+        if (gain >= 1e-4 * step * slope) {
+          accepted = true;
+          break;
+        }
+        const double curvature = gain - slope * step;  // < 0: the quadratic's x^2 term
+        const double best = curvature < 0.0 ? -0.5 * slope * step * step / curvature : 0.1 * step;
+        step = std::clamp(best, 0.1 * step, 0.5 * step);
+      }
+      if (!accepted) {
+        // The E-step's gradient (Fisher's identity with the steady-state
+        // smoother, which leaves out each trial's start-up transient and
+        // the initial state's density) and the steady-state log-likelihood
+        // it is checked against disagree slightly. Along the directions the
+        // data barely determine (the velocity channels' sigma_v) that makes
+        // a step predicted to gain a few tenths of a nat lose instead
+        // (case 1 of the paper's DIP). A failed step predicted to gain at
+        // most 10 x gain_tolerance ends the ascent: the maximum is reached
+        // to the likelihood's resolution.
+        if (0.5 * slope <= 10.0 * options.gain_tolerance) {
+          out.converged = true;
+          return;
+        }
+        // Otherwise an EM step: it ascends; its change tests convergence.
+        const Params theta1 = MStep(mo, st_, fl_);
+        if (RelativeChange(theta1, theta) <= options.tolerance) {
+          out.converged = true;
+          return;
+        }
+        if (used >= options.max_iterations || !Evaluate(theta1, &trial_mo)) return;
+        ++used;
+        ++out.rejected_steps;
+        theta = theta1;
+        mo = std::move(trial_mo);
+        v = packing.Pack(theta);
+        g = packing.Gradient(theta, mo, st_, v);
+        h = packing.InverseCompleteInformation(theta, mo);
+        continue;
+      }
+      const double change = RelativeChange(trial, theta);
+      const VectorXd g_new = packing.Gradient(trial, trial_mo, st_, trial_v);
+      const VectorXd sv = trial_v - v, y = g - g_new;  // y: change of minus the gradient
+      const double sy = sv.dot(y);
+      if (sy > 1e-12 * sv.norm() * y.norm()) {
+        // BFGS update of the inverse Hessian of -log L.
+        const VectorXd hy = h * y;
+        const double rho = 1.0 / sy;
+        h += rho * ((1.0 + rho * y.dot(hy)) * sv * sv.transpose() - hy * sv.transpose() -
+                    sv * hy.transpose());
+        h = Symmetric(h);
+      }
+      theta = std::move(trial);
+      mo = std::move(trial_mo);
+      v = std::move(trial_v);
+      g = g_new;
+      if (step == 1.0 && change <= options.tolerance) {
+        out.converged = true;
+        return;
+      }
+    }
+  }
+
   // `mo` holds the E-step at out.theta on entry and on return.
   void RunAnderson(const MlOptions& options, Moments& mo, EmResult& out) {
     const LogPacking packing(out.theta);
@@ -575,7 +820,8 @@ bool MlOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (acceleration != MlAcceleration::kNone &&
       acceleration != MlAcceleration::kSquarem &&
-      acceleration != MlAcceleration::kAnderson) {
+      acceleration != MlAcceleration::kAnderson &&
+      acceleration != MlAcceleration::kQuasiNewton) {
     return fail("acceleration must be a known MlAcceleration");
   }
   if (anderson_memory < 1 || anderson_memory > 100) {
@@ -586,6 +832,9 @@ bool MlOptions::IsValid(std::string* error) const {
   }
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
     return fail("tolerance must be finite and in (0, 1)");
+  }
+  if (!(std::isfinite(gain_tolerance) && gain_tolerance > 0.0)) {
+    return fail("gain_tolerance must be finite and > 0");
   }
   if (jackknife_max_iterations < 0) {
     return fail("jackknife_max_iterations must be >= 0 (0 = max_iterations)");

@@ -47,6 +47,9 @@ enum class MlAcceleration {
   kNone,     ///< plain EM (monotone, slow where the noise is large)
   kSquarem,  ///< SQUAREM, Varadhan & Roland 2008, scheme S3
   kAnderson, ///< Anderson acceleration (anderson_acceleration.h)
+  /// BFGS on the log-likelihood, gradient by Fisher's identity from each
+  /// E-step, started at the inverse complete-data information (Lange 1995)
+  kQuasiNewton,
 };
 
 struct MlOptions {
@@ -63,13 +66,18 @@ struct MlOptions {
   /// then far smaller than its distance to the maximum); Anderson
   /// acceleration reaches the same test much closer to the maximum.
   double tolerance = 1e-6;
+  /// kQuasiNewton: converged when the next step's predicted gain in
+  /// log-likelihood, g^T H g / 2, is at most this (nats), or when a full
+  /// step changes every block by less than `tolerance`. 1e-2 nats is a
+  /// 200th of the ~2-nat half-width of a 95 % likelihood interval.
+  double gain_tolerance = 1e-2;
   /// kAnderson: one E-step per iteration, a step that lowers the
   /// log-likelihood is replaced by the plain EM step and the history reset
   /// (so the likelihood never falls). kSquarem: monotone backtracking on the
   /// likelihood, blocks scaled to their start size. On the paper's DIP
   /// (tests, docs/identification.md) Anderson needs several times fewer
   /// E-steps than SQUAREM.
-  MlAcceleration acceleration = MlAcceleration::kAnderson;
+  MlAcceleration acceleration = MlAcceleration::kQuasiNewton;
   /// Difference pairs kept by kAnderson (the structured DIP model has 15
   /// parameters; memory >= that makes it GMRES-like near the maximum).
   int anderson_memory = 15;

@@ -203,17 +203,29 @@ TEST(MlEstimator, AcceleratedEmReachesThePlainEmFixedPoint) {
   options.acceleration = MlAcceleration::kNone;
   const MlEstimate plain = EstimateMl(data, options);
   ASSERT_TRUE(plain.summary.converged);
-  for (MlAcceleration kind : {MlAcceleration::kSquarem, MlAcceleration::kAnderson}) {
+  for (MlAcceleration kind :
+       {MlAcceleration::kSquarem, MlAcceleration::kAnderson, MlAcceleration::kQuasiNewton}) {
     options.acceleration = kind;
+    options.gain_tolerance = 1e-7;  // quasi-Newton: as tight as the step test
     const MlEstimate fast = EstimateMl(data, options);
     SCOPED_TRACE(static_cast<int>(kind));
     ASSERT_TRUE(fast.summary.converged);
+    EXPECT_LT(fast.summary.iterations, plain.summary.iterations);
+    if (kind == MlAcceleration::kQuasiNewton) {
+      // The quasi-Newton ascent maximises the steady-state log-likelihood
+      // itself, whose maximum sits ~1e-5 nats above EM's fixed point (EM's
+      // steady-state smoother leaves out the filter's start-up): as high
+      // or higher, and A within 1e-5 relative.
+      EXPECT_GE(fast.summary.log_likelihood, plain.summary.log_likelihood - 1e-6);
+      EXPECT_LT(fast.summary.log_likelihood, plain.summary.log_likelihood + 1e-4);
+      EXPECT_LT((fast.A - plain.A).norm(), 1e-5 * plain.A.norm());
+      continue;
+    }
     // Tolerance 1e-10 per step; plain EM's remaining distance is that over
     // (1 - rate), rate <= 0.999 here: 1e-6 relative on A, and the
     // likelihood is flat to second order there.
     EXPECT_LT((fast.A - plain.A).norm(), 1e-6 * plain.A.norm());
     EXPECT_NEAR(fast.summary.log_likelihood, plain.summary.log_likelihood, 1e-6);
-    EXPECT_LT(fast.summary.iterations, plain.summary.iterations);
   }
   options.acceleration = MlAcceleration::kAnderson;
   const int anderson = EstimateMl(data, options).summary.iterations;
@@ -332,6 +344,7 @@ TEST(MlEstimator, SameEstimateFromEveryStart) {
   MlOptions options;
   options.compute_standard_errors = false;
   options.tolerance = 1e-8;
+  options.gain_tolerance = 1e-5;
   std::vector<MlEstimate> fits;
   for (MlStart start : {MlStart::kOls, MlStart::kCr, MlStart::kGmm}) {
     options.start = start;
@@ -388,6 +401,37 @@ TEST(MlEstimator, BeatsCr10WhereMeasurementNoiseIsAsLargeAsTheSway) {
     EXPECT_LT(ml_mean.e_k, cr_mean.e_k);
     EXPECT_LT(ml_mean.e_a, cr_mean.e_a);
   }
+}
+
+TEST(MlEstimator, QuasiNewtonReachesTheMaximumInFarFewerEStepsWhereEmCreeps) {
+  // Case 1 at sigma_e = 0.01, sigma_v = 0.005: the fraction of missing
+  // information is near 1, EM's map is nearly the identity along the
+  // velocity channels' noise, and Anderson-accelerated EM needed 883
+  // E-steps on this data (docs/identification.md). The quasi-Newton ascent
+  // stops where a step predicted to gain at most 0.1 nats fails (its
+  // gradient and the likelihood disagree at that level here), so it must
+  // end within 0.1 nats of Anderson's (a 20th of a 95 % likelihood
+  // interval's half-width) in a fraction of the E-steps, with the same
+  // gains to 1 %, far below their ~3 % estimation error here.
+  const control::LeePaperCase c = control::MakeLeePaperCase(1);
+  const TrialSet data = SimulatePaperCell(c, 1);
+  MlOptions options;
+  options.compute_standard_errors = false;
+  options.acceleration = MlAcceleration::kAnderson;
+  const MlEstimate anderson = EstimateMl(data, options);
+  options.acceleration = MlAcceleration::kQuasiNewton;
+  const MlEstimate quasi_newton = EstimateMl(data, options);
+  ASSERT_TRUE(anderson.summary.converged);
+  ASSERT_TRUE(quasi_newton.summary.converged);
+  EXPECT_GE(quasi_newton.summary.log_likelihood, anderson.summary.log_likelihood - 0.1)
+      << quasi_newton.summary.log_likelihood - anderson.summary.log_likelihood << " nats, "
+      << quasi_newton.summary.iterations << " E-steps";
+  EXPECT_LT(quasi_newton.summary.iterations * 4, anderson.summary.iterations);
+  const control::ContinuousGainEstimate ga =
+      control::EstimateContinuousGainFromDiscrete(c.continuous, anderson.A, c.dt);
+  const control::ContinuousGainEstimate gq =
+      control::EstimateContinuousGainFromDiscrete(c.continuous, quasi_newton.A, c.dt);
+  EXPECT_LT(control::RelativeSpectralError(ga.K, gq.K), 0.01);
 }
 
 }  // namespace
