@@ -183,15 +183,6 @@ void TrialPass(const SteadyState& ss, const MatrixXd& z, MatrixXd& xf,
   quad += q;
 }
 
-// The DIP's 4-channel pass, cloned per instruction set: a 4 x 4 matrix-
-// vector product is one AVX2 register per column (with FMA) against two
-// SSE2 registers, and the pass is the whole cost of an E-step. The clones
-// differ from the baseline only by FMA rounding (~1e-16 relative).
-__attribute__((target_clones("avx512f", "avx2", "default"), flatten)) void TrialPass4(
-    const SteadyState& ss, const MatrixXd& z, MatrixXd& xf, Moments& mo, double& quad) {
-  TrialPass<4>(ss, z, xf, mo, quad);
-}
-
 // E-step over every trial (zt[i] is n x N_i, column t = z_t).
 Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
               MatrixXd& scratch) {
@@ -207,7 +198,7 @@ Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
     switch (n) {
       case 1: TrialPass<1>(ss, z, scratch, mo, quad); break;
       case 2: TrialPass<2>(ss, z, scratch, mo, quad); break;
-      case 4: TrialPass4(ss, z, scratch, mo, quad); break;
+      case 4: TrialPass<4>(ss, z, scratch, mo, quad); break;
       case 6: TrialPass<6>(ss, z, scratch, mo, quad); break;
       default: TrialPass<Eigen::Dynamic>(ss, z, scratch, mo, quad); break;
     }
