@@ -91,8 +91,9 @@ void ScalarEstimatorSection(const ReproductionResults& r, std::ostream& md) {
   md << "## Scalar system (Fig. 1 setup) with every estimator\n\n"
      << "Eq. (14), g = h = 1, σ_w = 1, σ_v = σ_r, n_T = " << c.n_trials << ", N = " << c.samples
      << ", " << c.iterations << " iterations per cell, seed " << c.seed
-     << " (the data sets of Fig. 1). GMM uses L = 10 lag equations; ML is EM on the general "
-     << "model (a, σ_w², σ_v² free) started at CR(10). Bias (mean of â − a) ± SD over "
+     << " (the data sets of Fig. 1). GMM uses L = 10 lag equations; ML is the general "
+     << "model (a, σ_w², σ_v² free) fitted from CR(10) by the default quasi-Newton ascent on "
+     << "EM's E-steps. Bias (mean of â − a) ± SD over "
      << "iterations";
   int failures = 0;
   for (const ScalarCellResult& x : r.scalar_estimators) failures += x.failures;

@@ -520,6 +520,7 @@ class Em {
     VectorXd v = packing.Pack(theta);
     VectorXd g = packing.Gradient(theta, mo, st_, v);
     MatrixXd h = packing.InverseCompleteInformation(theta, mo);
+    Eigen::Index updates = 0;  // BFGS updates so far (restarts keep the count)
     while (used < options.max_iterations) {
       VectorXd d = h * g;
       if (!(g.dot(d) > 0.0)) {  // not an ascent direction: restart the Hessian
@@ -528,8 +529,12 @@ class Em {
       }
       const double slope = g.dot(d);
       // The step's predicted gain is slope / 2: below gain_tolerance the
-      // maximum is reached as closely as the likelihood can tell.
-      if (0.5 * slope <= options.gain_tolerance) {
+      // maximum is reached as closely as the likelihood can tell. Not
+      // before H has taken one update per parameter: the start H is the
+      // complete-data curvature, which predicts EM's step, and EM's step
+      // gains next to nothing exactly where it is slow.
+      const bool informed = updates >= v.size();
+      if (informed && 0.5 * slope <= options.gain_tolerance) {
         out.converged = true;
         return;
       }
@@ -569,7 +574,7 @@ class Em {
         // (case 1 of the paper's DIP). A failed step predicted to gain at
         // most 10 x gain_tolerance ends the ascent: the maximum is reached
         // to the likelihood's resolution.
-        if (0.5 * slope <= 10.0 * options.gain_tolerance) {
+        if (informed && 0.5 * slope <= 10.0 * options.gain_tolerance) {
           out.converged = true;
           return;
         }
@@ -600,6 +605,7 @@ class Em {
         h += rho * ((1.0 + rho * y.dot(hy)) * sv * sv.transpose() - hy * sv.transpose() -
                     sv * hy.transpose());
         h = Symmetric(h);
+        ++updates;
       }
       theta = std::move(trial);
       mo = std::move(trial_mo);

@@ -68,15 +68,17 @@ struct MlOptions {
   double tolerance = 1e-6;
   /// kQuasiNewton: converged when the next step's predicted gain in
   /// log-likelihood, g^T H g / 2, is at most this (nats), or when a full
-  /// step changes every block by less than `tolerance`. 1e-2 nats is a
-  /// 200th of the ~2-nat half-width of a 95 % likelihood interval.
+  /// step changes every block by less than `tolerance`; the gain test
+  /// waits for one BFGS update per parameter. 1e-2 nats is a 200th of the
+  /// ~2-nat half-width of a 95 % likelihood interval.
   double gain_tolerance = 1e-2;
   /// kAnderson: one E-step per iteration, a step that lowers the
   /// log-likelihood is replaced by the plain EM step and the history reset
   /// (so the likelihood never falls). kSquarem: monotone backtracking on the
   /// likelihood, blocks scaled to their start size. On the paper's DIP
   /// (tests, docs/identification.md) Anderson needs several times fewer
-  /// E-steps than SQUAREM.
+  /// E-steps than SQUAREM, and kQuasiNewton as many as Anderson where that
+  /// is fast and ~6 x fewer where EM creeps (case 1, sigma_v = 0.005).
   MlAcceleration acceleration = MlAcceleration::kQuasiNewton;
   /// Difference pairs kept by kAnderson (the structured DIP model has 15
   /// parameters; memory >= that makes it GMRES-like near the maximum).

@@ -247,6 +247,10 @@ TEST(MlEstimator, RejectsBadOptionsAndOddChannelsForTheStructuredModel) {
   options.anderson_memory = 0;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("anderson_memory"), std::string::npos);
+  options = MlOptions();
+  options.gain_tolerance = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("gain_tolerance"), std::string::npos);
 
   TrialSet odd;
   odd.trials = {Eigen::MatrixXd::Random(100, 3)};
