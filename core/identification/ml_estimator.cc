@@ -538,6 +538,13 @@ class Em {
         out.converged = true;
         return;
       }
+      // EM's own test, free from the same moments: the EM step from here
+      // moves every block by less than `tolerance` (how a start that is
+      // already at the maximum, e.g. a jackknife replicate's, ends at once).
+      if (RelativeChange(MStep(mo, st_, fl_), theta) <= options.tolerance) {
+        out.converged = true;
+        return;
+      }
       bool accepted = false;
       double step = 1.0;
       Params trial;
@@ -574,7 +581,7 @@ class Em {
         // (case 1 of the paper's DIP). A failed step predicted to gain at
         // most 10 x gain_tolerance ends the ascent: the maximum is reached
         // to the likelihood's resolution.
-        if (informed && 0.5 * slope <= 10.0 * options.gain_tolerance) {
+        if (0.5 * slope <= 10.0 * options.gain_tolerance) {
           out.converged = true;
           return;
         }

@@ -12,7 +12,9 @@ namespace {
 // |t| <= 0.66 by atan(a) = pi/4 + atan((a - 1)/(a + 1)) above 0.66 and
 // pi/2 + atan(-1/a) above tan(3 pi / 8); on the reduced range
 // atan(t) = t + t z P(z)/Q(z), z = t^2, with Moshier's degree-4/5 rational
-// approximation (relative error 1.8e-17 on [0, 0.66]). t is formed from
+// approximation (Cephes documents a peak relative error of 1.8e-16 on
+// [-10, 10]; tests/imu/accelerometer_tilt_test.cc: within 2 ulp of glibc's
+// atan2). t is formed from
 // |y| and x directly ((|y| - x)/(|y| + x), -x/|y|), which saves the
 // division y / x and its rounding. Cloned for AVX-512 and AVX2 (the
 // division-bound loop runs ~4x faster in 8-wide vectors than in SSE2's 2);
