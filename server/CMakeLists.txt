@@ -47,7 +47,7 @@ target_link_libraries(bid_server_transport PUBLIC
   bid_server_service bid_proto_json PkgConfig::HTTPLIB simdjson::simdjson OpenSSL::Crypto
   OpenSSL::SSL nlohmann_json::nlohmann_json gRPC::grpc++ gRPC::grpc++_reflection)
 
-add_library(bid_server_app STATIC app/allocator_tuning.cc app/config.cc app/server_app.cc)
+add_library(bid_server_app STATIC app/config.cc app/server_app.cc)
 target_link_libraries(bid_server_app PUBLIC bid_server_transport PRIVATE CLI11::CLI11)
 
 add_executable(balance-id-server app/main.cc)

@@ -7,8 +7,8 @@
 // cache key is new. Also the same request again (a cache hit: receiving
 // and hashing the request, the floor of the default path), and the key's
 // hash alone against SHA-256 of the same bytes. Prints
-// p50/p90/p99 in ms, the CPU model and the lag-product kernel the
-// identification used. Usage: bench_assess_latency [calls [response-file]].
+// p50/p90/p99 in ms, the CPU model, the lag-product kernel the
+// identification used and the resident set before and after the calls. Usage: bench_assess_latency [calls [response-file]].
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -35,6 +35,17 @@
 #include "storage/result_cache.h"
 
 namespace {
+
+// The process's resident set (VmRSS, kB): client and server together, so
+// only its change across the calls means anything (memory kept by the
+// allocator and the cache between requests).
+long ResidentKb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
 
 std::string CpuModel() {
   std::ifstream in("/proc/cpuinfo");
@@ -143,6 +154,7 @@ int main(int argc, char** argv) {
     identify.set_jackknife(true);
     identify.mutable_plant();
   }
+  const long rss_before = ResidentKb();
   auto* first_acc = assess.mutable_imu()->mutable_trials(0)->mutable_sensors(0)->mutable_acceleration();
   const double acc0 = first_acc->Get(0);
   const double p_assess = balance::bench::ReportLatency("gRPC AssessBalance, 2 IMUs, cache miss", n, 2, [&](int i) {
@@ -172,6 +184,8 @@ int main(int argc, char** argv) {
                out.metadata().cache() == balance::v1::CACHE_STATUS_MISS;
       });
   if (p_identify > 0) std::printf("ratio AssessBalance / IdentifySystem: %.1f\n", p_assess / p_identify);
+  std::printf("resident set: %ld MB after the first call, %ld MB after all (%d calls of each kind)\n",
+              rss_before / 1024, ResidentKb() / 1024, n);
   app.Shutdown(std::chrono::milliseconds(500));
   std::filesystem::remove_all(dir);
   return 0;

@@ -3,8 +3,6 @@
 #include <filesystem>
 #include <thread>
 
-#include "server/app/allocator_tuning.h"
-
 namespace balance::server {
 
 namespace {
@@ -50,7 +48,6 @@ ServerApp::ServerApp(ServerConfig config,
 ServerApp::~ServerApp() { Shutdown(std::chrono::milliseconds(0)); }
 
 bool ServerApp::Start(std::string* error) {
-  TuneAllocatorForLargeRequests();  // best effort: the defaults are correct, only slower
   if (!config_.token_file.empty() &&
       !BearerAuth::FromFile(config_.token_file, &context_.auth, error)) {
     return false;
