@@ -227,23 +227,33 @@ MatrixXd ProjectPsd(const MatrixXd& m, double floor) {
   return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
 }
 
+// E[a x^T], E[a a^T] and E[x x^T] of the model's innovation regression
+// a = F x + u (structured: a = S^+ (x+ - T0 x); general: a = x+, F = A).
+struct RegressionMoments {
+  MatrixXd eax, eaa, exx;
+};
+
+RegressionMoments Regression(const Moments& mo, const Structure& st) {
+  RegressionMoments m;
+  m.exx = mo.s00;
+  if (st.structured) {
+    const MatrixXd d10 = mo.s10 - st.t0 * mo.s00;
+    const MatrixXd d11 = mo.s11 - st.t0 * mo.s10.transpose() - mo.s10 * st.t0.transpose() +
+                         st.t0 * mo.s00 * st.t0.transpose();
+    m.eax = st.s_pinv * d10;
+    m.eaa = st.s_pinv * d11 * st.s_pinv.transpose();
+  } else {
+    m.eax = mo.s10;
+    m.eaa = mo.s11;
+  }
+  return m;
+}
+
 Params MStep(const Moments& mo, const Structure& st, const Floors& fl) {
   Params th;
-  const Eigen::LLT<MatrixXd> s00(mo.s00);
-  if (st.structured) {
-    // a = S^+ (x+ - T0 x): E[a x^T] and E[a a^T] from the moments.
-    const MatrixXd d10 = mo.s10 - st.t0 * mo.s00;
-    const MatrixXd d11 = mo.s11 - st.t0 * mo.s10.transpose() -
-                         mo.s10 * st.t0.transpose() +
-                         st.t0 * mo.s00 * st.t0.transpose();
-    const MatrixXd eax = st.s_pinv * d10;
-    const MatrixXd eaa = st.s_pinv * d11 * st.s_pinv.transpose();
-    th.f = s00.solve(eax.transpose()).transpose();
-    th.noise = (eaa - th.f * eax.transpose()) / mo.transitions;
-  } else {
-    th.f = s00.solve(mo.s10.transpose()).transpose();
-    th.noise = (mo.s11 - th.f * mo.s10.transpose()) / mo.transitions;
-  }
+  const RegressionMoments m = Regression(mo, st);
+  th.f = Eigen::LLT<MatrixXd>(m.exx).solve(m.eax.transpose()).transpose();
+  th.noise = (m.eaa - th.f * m.eax.transpose()) / mo.transitions;
   th.noise = ProjectPsd(th.noise, fl.noise);
   th.r = (mo.residual / mo.samples).cwiseMax(fl.r);
   return th;
@@ -339,28 +349,6 @@ struct LogPacking : PackingScales {
     return th;
   }
 };
-
-// E[a x^T], E[a a^T] and E[x x^T] of the model's innovation regression
-// a = F x + u (structured: a = S^+ (x+ - T0 x); general: a = x+, F = A).
-struct RegressionMoments {
-  MatrixXd eax, eaa, exx;
-};
-
-RegressionMoments Regression(const Moments& mo, const Structure& st) {
-  RegressionMoments m;
-  m.exx = mo.s00;
-  if (st.structured) {
-    const MatrixXd d10 = mo.s10 - st.t0 * mo.s00;
-    const MatrixXd d11 = mo.s11 - st.t0 * mo.s10.transpose() - mo.s10 * st.t0.transpose() +
-                         st.t0 * mo.s00 * st.t0.transpose();
-    m.eax = st.s_pinv * d10;
-    m.eaa = st.s_pinv * d11 * st.s_pinv.transpose();
-  } else {
-    m.eax = mo.s10;
-    m.eaa = mo.s11;
-  }
-  return m;
-}
 
 // Unconstrained coordinates for the quasi-Newton ascent: F scaled by its
 // start size; Sigma_u (or Q) = scale L L^T by its Cholesky factor L with a
