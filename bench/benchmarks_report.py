@@ -249,7 +249,8 @@ def main():
         "",
         f"- date: {date}",
         f"- CPU: {cpu}, {os.cpu_count()} cores; instruction sets: {' '.join(isa_flags)}",
-        "- code outside the lag-product clones is compiled for the x86-64 baseline "
+        "- code outside the SIMD kernels' clones (lag products, the ML E-step pass) "
+        "is compiled for the x86-64 baseline "
         "(SSE2, no -march): the hot loops below and the service do not depend on "
         "AVX2 or AVX-512; the service runs the best clone the CPU supports "
         "(BALANCE_ID_ISA forces one)",

@@ -8,11 +8,17 @@ target_include_directories(bid_eigen_decompositions PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(bid_eigen_decompositions PUBLIC Eigen3::Eigen)
 target_compile_features(bid_eigen_decompositions PUBLIC cxx_std_20)
 
+# Which instruction-set clone of the SIMD kernels runs (common/simd_isa.h).
+add_library(bid_simd_isa STATIC common/simd_isa.cc)
+target_include_directories(bid_simd_isa PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(bid_simd_isa PUBLIC cxx_std_20)
+
 # Helpers shared by every core module (input checks, angles, the shared
-# decompositions).
+# decompositions, the SIMD clone choice).
 add_library(bid_common INTERFACE)
 target_include_directories(bid_common INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(bid_common INTERFACE Eigen3::Eigen bid_eigen_decompositions)
+target_link_libraries(bid_common INTERFACE Eigen3::Eigen bid_eigen_decompositions
+  bid_simd_isa)
 
 # Each module (identification, control, delay, recovery, strategy, ...) is a
 # subfolder with its own CMakeLists.txt defining library bid_<module>.

@@ -15,6 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/cpu_model.h"
 #include "bench/identification/gemm_per_lag.h"
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
@@ -80,24 +81,24 @@ Autocorrelation NaiveAutocorrelation(const TrialSet& data, int max_lag) {
 // Baseline 2: "numpy-like" - one matrix product per lag,
 // z[k:].T @ z[:N-k] / (N-k), as numpy/MATLAB code would write it (Eigen
 // GEMM compiled for the instruction set `isa`, gemm_per_lag.h).
-bench::GemmPerLagSums GemmFor(LagProductIsa isa) {
+bench::GemmPerLagSums GemmFor(SimdIsa isa) {
   switch (isa) {
-    case LagProductIsa::kAvx2: return bench::GemmPerLagSumsAvx2;
-    case LagProductIsa::kAvx512: return bench::GemmPerLagSumsAvx512;
+    case SimdIsa::kAvx2: return bench::GemmPerLagSumsAvx2;
+    case SimdIsa::kAvx512: return bench::GemmPerLagSumsAvx512;
     default: return bench::GemmPerLagSumsSse2;
   }
 }
 
-const char* GemmSimd(LagProductIsa isa) {
+const char* GemmSimd(SimdIsa isa) {
   switch (isa) {
-    case LagProductIsa::kAvx2: return bench::GemmPerLagSimdAvx2();
-    case LagProductIsa::kAvx512: return bench::GemmPerLagSimdAvx512();
+    case SimdIsa::kAvx2: return bench::GemmPerLagSimdAvx2();
+    case SimdIsa::kAvx512: return bench::GemmPerLagSimdAvx512();
     default: return bench::GemmPerLagSimdSse2();
   }
 }
 
 Autocorrelation GemmPerLagAutocorrelation(const TrialSet& data, int max_lag,
-                                          LagProductIsa isa) {
+                                          SimdIsa isa) {
   const bench::GemmPerLagSums sums_of = GemmFor(isa);
   Autocorrelation r;
   r.max_lag = max_lag;
@@ -121,7 +122,7 @@ Autocorrelation GemmPerLagAutocorrelation(const TrialSet& data, int max_lag,
 // Registers one argument per instruction set this CPU supports.
 void PerSupportedIsa(benchmark::internal::Benchmark* b) {
   b->ArgName("isa");
-  for (LagProductIsa isa : LagProductSupportedIsas()) b->Arg(static_cast<int>(isa));
+  for (SimdIsa isa : SupportedSimdIsas()) b->Arg(static_cast<int>(isa));
 }
 
 EstimatorOptions Options(bool jackknife) {
@@ -149,9 +150,9 @@ void BM_Cr10NaiveLoopsBaseline(benchmark::State& state) {
 }
 BENCHMARK(BM_Cr10NaiveLoopsBaseline)->Unit(benchmark::kMicrosecond);
 
-// Argument: the LagProductIsa whose instruction set the GEMM is compiled for.
+// Argument: the SimdIsa whose instruction set the GEMM is compiled for.
 void BM_Cr10GemmPerLagBaseline(benchmark::State& state) {
-  const auto isa = static_cast<LagProductIsa>(state.range(0));
+  const auto isa = static_cast<SimdIsa>(state.range(0));
   state.SetLabel(GemmSimd(isa));
   const EstimatorOptions options = Options(false);
   for (auto _ : state) {
@@ -170,10 +171,10 @@ void BM_LagProductSums(benchmark::State& state) {
 }
 BENCHMARK(BM_LagProductSums)->Unit(benchmark::kMicrosecond);
 
-// The kernel alone, per clone this CPU supports (argument: LagProductIsa).
+// The kernel alone, per clone this CPU supports (argument: SimdIsa).
 void BM_LagProductSumsIsa(benchmark::State& state) {
-  const auto isa = static_cast<LagProductIsa>(state.range(0));
-  state.SetLabel(LagProductIsaName(isa));
+  const auto isa = static_cast<SimdIsa>(state.range(0));
+  state.SetLabel(SimdIsaName(isa));
   const Eigen::MatrixXd& z = Data().trials[0];
   for (auto _ : state) {
     benchmark::DoNotOptimize(LagProductSums(z, kM + 1, isa).data());
@@ -230,7 +231,7 @@ void BM_MvarAic10GemmPerLagBaseline(benchmark::State& state) {
   const MvarOptions options;
   for (auto _ : state) {
     const Autocorrelation r =
-        GemmPerLagAutocorrelation(Data(), options.max_order, LagProductActiveIsa());
+        GemmPerLagAutocorrelation(Data(), options.max_order, ActiveSimdIsa());
     benchmark::DoNotOptimize(EstimateMvarFromAutocorrelation(r, options).order);
   }
 }
@@ -246,27 +247,18 @@ void BM_MvarAic10SolveOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_MvarAic10SolveOnly)->Unit(benchmark::kMicrosecond);
 
-std::string CpuModel() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      return line.substr(line.find(':') + 2);
-    }
-  }
-  return "unknown";
-}
-
 }  // namespace
 }  // namespace balance::identification
 
 int main(int argc, char** argv) {
   using namespace balance::identification;
+  using balance::ActiveSimdIsa;
+  using balance::SimdIsaName;
   benchmark::AddCustomContext("eigen_simd_library", Eigen::SimdInstructionSetsInUse());
-  benchmark::AddCustomContext("eigen_simd_gemm_baseline", GemmSimd(LagProductActiveIsa()));
-  benchmark::AddCustomContext("cpu_model", CpuModel());
+  benchmark::AddCustomContext("eigen_simd_gemm_baseline", GemmSimd(ActiveSimdIsa()));
+  benchmark::AddCustomContext("cpu_model", balance::bench::CpuModel());
   benchmark::AddCustomContext("lag_product_isa",
-                              LagProductIsaName(LagProductActiveIsa()));
+                              SimdIsaName(ActiveSimdIsa()));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

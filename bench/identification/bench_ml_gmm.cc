@@ -6,6 +6,8 @@
 // Targets: GMM <= 20 ms, ML <= 100 ms (see docs/identification.md).
 #include <benchmark/benchmark.h>
 
+#include "bench/cpu_model.h"
+#include "core/common/simd_isa.h"
 #include "core/control/dip_simulator.h"
 #include "core/control/lee_paper_case.h"
 #include "core/identification/estimators.h"
@@ -70,11 +72,12 @@ void BM_Ml(benchmark::State& state) {
 }
 BENCHMARK(BM_Ml)->ArgName("acceleration")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
-// A fixed budget of E-steps: time per E-step (one filter + smoother pass
-// over the 45000 samples) = this / em_steps.
+// A fixed budget of plain EM steps: time per E-step (one filter + smoother
+// pass over the 45000 samples, and an M-step) = this / em_steps.
 void BM_MlFixedSteps(benchmark::State& state) {
   MlOptions options;
   options.compute_standard_errors = false;
+  options.acceleration = MlAcceleration::kNone;
   options.max_iterations = static_cast<int>(state.range(0));
   options.tolerance = 1e-15;
   for (auto _ : state) {
@@ -90,4 +93,12 @@ BENCHMARK(BM_MlFixedSteps)->Arg(64)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace balance::identification
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("cpu_model", balance::bench::CpuModel());
+  benchmark::AddCustomContext("simd_clone", balance::SimdIsaName(balance::ActiveSimdIsa()));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

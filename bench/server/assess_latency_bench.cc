@@ -28,6 +28,7 @@
 #include "core/control/lee_paper_case.h"
 #include "core/identification/lag_products.h"
 #include "core/imu/synthetic_imu.h"
+#include "bench/cpu_model.h"
 #include "bench/server/bench_server.h"
 #include "bench/server/latency_report.h"
 #include "server/app/server_app.h"
@@ -45,14 +46,6 @@ long ResidentKb() {
     if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
   }
   return -1;
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown";
 }
 
 void AddSensor(const balance::imu::ImuSensorRecording& s, balance::v1::SensorPlacement placement,
@@ -110,9 +103,8 @@ int main(int argc, char** argv) {
       balance::bench::StartBenchServer(config);
   if (!server) return 1;
   balance::server::ServerApp& app = *server;
-  std::printf("cpu: %s; lag-product kernel: %s\n", CpuModel().c_str(),
-              balance::identification::LagProductIsaName(
-                  balance::identification::LagProductActiveIsa()));
+  std::printf("cpu: %s; SIMD kernels: %s\n", balance::bench::CpuModel().c_str(),
+              balance::SimdIsaName(balance::ActiveSimdIsa()));
   balance::v1::AssessBalanceRequest assess = TwoImuRecording();
   std::printf("request: 5 trials x 9000 samples x 2 IMUs; %.2f MB protobuf\n",
               assess.ByteSizeLong() / 1e6);

@@ -19,4 +19,8 @@ target_sources(bid_identification PRIVATE
   gmm_estimator.cc
   iterative_diagnostics.cc
   anderson_acceleration.cc
-  ml_estimator.cc)
+  ml_estimator.cc
+  smoother_pass.cc)
+# The E-step pass's clones agree bit for bit only without FMA contraction.
+set_source_files_properties(smoother_pass.cc PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi" SKIP_PRECOMPILE_HEADERS ON)

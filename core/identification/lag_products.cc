@@ -1,12 +1,11 @@
 #include "core/identification/lag_products.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
-#include <string_view>
 #include <utility>
 
 #include "core/common/check.h"
+#include "core/common/simd_isa.h"
 
 namespace balance::identification {
 namespace {
@@ -227,36 +226,6 @@ __attribute__((target("avx512f"), flatten)) void KernelAvx512(
   Kernel<8, 4, 6, kShiftAvx512>(p, max_lag);
 }
 
-bool Supported(LagProductIsa isa) {
-  switch (isa) {
-    case LagProductIsa::kBaseline: return true;
-    case LagProductIsa::kAvx2:
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    case LagProductIsa::kAvx512: return __builtin_cpu_supports("avx512f");
-  }
-  return false;
-}
-
-LagProductIsa BestSupported() {
-  if (Supported(LagProductIsa::kAvx512)) return LagProductIsa::kAvx512;
-  if (Supported(LagProductIsa::kAvx2)) return LagProductIsa::kAvx2;
-  return LagProductIsa::kBaseline;
-}
-
-LagProductIsa ChooseIsa() {
-  const char* forced = std::getenv("BALANCE_ID_ISA");
-  if (forced != nullptr) {
-    for (LagProductIsa isa : {LagProductIsa::kBaseline, LagProductIsa::kAvx2,
-                              LagProductIsa::kAvx512}) {
-      // A clone the CPU lacks would fault; the best supported one runs
-      // instead and LagProductActiveIsa() says which.
-      if (std::string_view(forced) == LagProductIsaName(isa) && Supported(isa))
-        return isa;
-    }
-  }
-  return BestSupported();
-}
-
 void CheckArguments(const char* function, Eigen::Index rows, int max_lag) {
   Require(max_lag >= 0, function, Argument("max_lag"), "must be >= 0");
   Require(rows > max_lag, function, Argument("trial"), "has ", rows,
@@ -265,39 +234,16 @@ void CheckArguments(const char* function, Eigen::Index rows, int max_lag) {
 
 }  // namespace
 
-const char* LagProductIsaName(LagProductIsa isa) {
-  switch (isa) {
-    case LagProductIsa::kBaseline: return "sse2";
-    case LagProductIsa::kAvx2: return "avx2";
-    case LagProductIsa::kAvx512: return "avx512";
-  }
-  return "unknown";
-}
-
-std::vector<LagProductIsa> LagProductSupportedIsas() {
-  std::vector<LagProductIsa> isas;
-  for (LagProductIsa isa : {LagProductIsa::kBaseline, LagProductIsa::kAvx2,
-                            LagProductIsa::kAvx512}) {
-    if (Supported(isa)) isas.push_back(isa);
-  }
-  return isas;
-}
-
-LagProductIsa LagProductActiveIsa() {
-  static const LagProductIsa active = ChooseIsa();
-  return active;
-}
-
 Eigen::MatrixXd LagProductSums(const Eigen::Ref<const Eigen::MatrixXd>& trial,
                                int max_lag) {
-  return LagProductSums(trial, max_lag, LagProductActiveIsa());
+  return LagProductSums(trial, max_lag, ActiveSimdIsa());
 }
 
 Eigen::MatrixXd LagProductSums(const Eigen::Ref<const Eigen::MatrixXd>& trial,
-                               int max_lag, LagProductIsa isa) {
+                               int max_lag, SimdIsa isa) {
   constexpr const char* kFunction = "LagProductSums";
   CheckArguments(kFunction, trial.rows(), max_lag);
-  Require(Supported(isa), kFunction, Argument("isa"),
+  Require(SimdIsaSupported(isa), kFunction, Argument("isa"),
           "is not supported by this CPU");
   const Eigen::Index n = trial.cols();
   Eigen::MatrixXd out(n, n * (max_lag + 1));
@@ -309,9 +255,9 @@ Eigen::MatrixXd LagProductSums(const Eigen::Ref<const Eigen::MatrixXd>& trial,
   }
   const Problem problem{z, trial.rows(), n, out.data()};
   switch (isa) {
-    case LagProductIsa::kBaseline: KernelBaseline(problem, max_lag); break;
-    case LagProductIsa::kAvx2: KernelAvx2(problem, max_lag); break;
-    case LagProductIsa::kAvx512: KernelAvx512(problem, max_lag); break;
+    case SimdIsa::kBaseline: KernelBaseline(problem, max_lag); break;
+    case SimdIsa::kAvx2: KernelAvx2(problem, max_lag); break;
+    case SimdIsa::kAvx512: KernelAvx512(problem, max_lag); break;
   }
   return out;
 }

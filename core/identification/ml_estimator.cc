@@ -12,6 +12,7 @@
 #include "core/identification/autocorrelation.h"
 #include "core/identification/estimators.h"
 #include "core/identification/gmm_estimator.h"
+#include "core/identification/smoother_pass.h"
 #include "core/identification/spectral_radius.h"
 
 namespace balance::identification {
@@ -83,6 +84,11 @@ MatrixXd Lyapunov(MatrixXd m, MatrixXd c) {
 // Steady-state filter and smoother quantities for the current parameters.
 struct SteadyState {
   MatrixXd a, gain, phi, a_gain, jgain, smooth_input, ps, s_inv;
+  // Near a trial's end the smoother covariance P_{t|N} = P_s + D_t is not
+  // yet P_s: D_{N-1} = P_f - P_s, D_t = J D_{t+1} J^T. end_excess is the sum
+  // of D_t over one trial, the Lyapunov X = D_{N-1} + J X J^T (trials much
+  // longer than the smoother's memory); end_last is D_{N-1}.
+  MatrixXd end_excess, end_last;
   double log_det_s = 0;
   bool ok = false;
 };
@@ -127,13 +133,16 @@ SteadyState Solve(const MatrixXd& a, const MatrixXd& q, const VectorXd& r) {
   // P_s = P_f + J (P_s - P) J^T.
   ss.ps = Lyapunov(ss.jgain,
                    Symmetric(pf - ss.jgain * p * ss.jgain.transpose()));
+  ss.end_last = Symmetric(pf - ss.ps);
+  ss.end_excess = Lyapunov(ss.jgain, ss.end_last);
   ss.s_inv = s_llt.solve(eye);
   ss.log_det_s = 2.0 * s_llt.matrixLLT().diagonal().array().log().sum();
   ss.ok = AllFinite(ss.ps) && AllFinite(ss.jgain);
   return ss;
 }
 
-// One trial's filter + smoother pass, fused so the 4-channel DIP runs on
+// One trial's filter + smoother pass (the four-channel DIP has its own SIMD
+// kernel, smoother_pass.h), fused so that small channel counts run on
 // fixed-size registers and the two serial chains carry one matrix-vector
 // product per sample each:
 //   forward   x_{t+1|t} = Phi x_{t|t-1} + A K z_t,  Phi = A (I - K),
@@ -191,6 +200,10 @@ Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
   mo.s00 = mo.s11 = mo.s10 = MatrixXd::Zero(n, n);
   mo.residual = VectorXd::Zero(n);
   double quad = 0;
+  SmootherGains4 gains4;
+  if (n == 4) {
+    gains4 = {ss.phi, ss.a_gain, ss.gain, ss.jgain, ss.smooth_input};
+  }
   for (const MatrixXd& z : zt) {
     if (scratch.rows() != n || scratch.cols() < z.cols()) {
       scratch.resize(n, z.cols());
@@ -198,17 +211,34 @@ Moments EStep(const std::vector<MatrixXd>& zt, const SteadyState& ss,
     switch (n) {
       case 1: TrialPass<1>(ss, z, scratch, mo, quad); break;
       case 2: TrialPass<2>(ss, z, scratch, mo, quad); break;
-      case 4: TrialPass<4>(ss, z, scratch, mo, quad); break;
+      case 4: {
+        const SmootherPassSums4 sums = SmootherPass4(gains4, z, scratch);
+        mo.s00 += sums.s00;
+        mo.s11 += sums.s00 - sums.first * sums.first.transpose() +
+                  sums.last * sums.last.transpose();
+        mo.s10 += sums.s10;
+        mo.residual += sums.residual;
+        quad += ss.s_inv.cwiseProduct(sums.innovations).sum();
+        break;
+      }
       case 6: TrialPass<6>(ss, z, scratch, mo, quad); break;
       default: TrialPass<Eigen::Dynamic>(ss, z, scratch, mo, quad); break;
     }
     mo.transitions += static_cast<double>(z.cols() - 1);
     mo.samples += static_cast<double>(z.cols());
   }
-  mo.s00 += mo.transitions * ss.ps;
-  mo.s11 += mo.transitions * ss.ps;
-  mo.s10 += mo.transitions * ss.ps * ss.jgain.transpose();
-  mo.residual += mo.samples * ss.ps.diagonal();
+  // The smoother covariances: sum_t P_{t|N} = N P_s + end_excess per trial
+  // (t = 0..N-2 for s00 leaves out D_{N-1}; the cross term is
+  // Cov(x_{t+1}, x_t) = P_{t+1|N} J^T). With them the moments are exactly
+  // those of the model whose log-likelihood the filter computes (x_0 drawn
+  // from the steady prediction covariance), so that the gradient of
+  // Fisher's identity and the likelihood agree.
+  const double trials = static_cast<double>(zt.size());
+  const MatrixXd tail = mo.transitions * ss.ps + trials * ss.end_excess;
+  mo.s00 += tail - trials * ss.end_last;
+  mo.s11 += tail;
+  mo.s10 += tail * ss.jgain.transpose();
+  mo.residual += mo.samples * ss.ps.diagonal() + trials * ss.end_excess.diagonal();
   mo.log_likelihood =
       -0.5 * (mo.samples * (ss.log_det_s + n * kLog2Pi) + quad);
   return mo;

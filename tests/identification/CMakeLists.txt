@@ -14,8 +14,8 @@ if(TARGET identification_tests)
   target_compile_definitions(identification_tests PRIVATE
     BALANCE_ID_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 endif()
-bid_add_gtest(lag_products_isa_tests
-  SOURCES lag_products_isa_test.cc
+bid_add_gtest(simd_clone_tests
+  SOURCES lag_products_isa_test.cc smoother_pass_test.cc
   LIBS bid_identification
   LABELS identification)
 bid_add_gtest(identification_ml_gmm_tests

@@ -32,7 +32,7 @@ Eigen::MatrixXd RandomTrial(int rows, int cols, double offset,
 // the factor 1.01 absorbs the 1 / (1 - n u) for n << 1 / u. |x|^T |y| per
 // lag and channel pair is the naive sum of |z|, exact enough for a bound.
 void ExpectWithinRoundingOfNaive(const Eigen::MatrixXd& z, int max_lag,
-                                 LagProductIsa isa) {
+                                 SimdIsa isa) {
   const Eigen::MatrixXd fast = LagProductSums(z, max_lag, isa);
   const Eigen::MatrixXd naive = LagProductSumsNaive(z, max_lag);
   const Eigen::MatrixXd magnitude =
@@ -48,19 +48,19 @@ void ExpectWithinRoundingOfNaive(const Eigen::MatrixXd& z, int max_lag,
         const Eigen::Index col = k * n + b;
         const double bound = 1.01 * terms * kEps * magnitude(a, col);
         ASSERT_LE(std::abs(fast(a, col) - naive(a, col)), bound)
-            << LagProductIsaName(isa) << " lag " << k << " (" << a << ", "
+            << SimdIsaName(isa) << " lag " << k << " (" << a << ", "
             << b << ") N=" << z.rows() << " channels=" << n;
       }
     }
   }
 }
 
-TEST(LagProductIsa, EverySupportedCloneMatchesNaiveSums) {
+TEST(SimdIsa, EverySupportedCloneMatchesNaiveSums) {
   // Channel counts 1..9 cover every channel-tile remainder (tiles of 4),
   // max_lag 0..13 every lag-tile remainder (tiles of 2, 3, 6), and the row
   // counts N shorter than one AVX-512 vector and not a multiple of any
   // vector width.
-  for (LagProductIsa isa : LagProductSupportedIsas()) {
+  for (SimdIsa isa : SupportedSimdIsas()) {
     for (int channels = 1; channels <= 9; ++channels) {
       for (int max_lag : {0, 1, 2, 3, 5, 6, 7, 11, 13}) {
         for (int rows : {max_lag + 1, max_lag + 6, 37, 1001, 4099}) {
@@ -73,10 +73,10 @@ TEST(LagProductIsa, EverySupportedCloneMatchesNaiveSums) {
   }
 }
 
-TEST(LagProductIsa, SumsCarryAcrossCacheBlocks) {
+TEST(SimdIsa, SumsCarryAcrossCacheBlocks) {
   // The kernel walks the samples in blocks of 256 kB (32768 samples of one
   // channel); these trials span two to four blocks, the last one partial.
-  for (LagProductIsa isa : LagProductSupportedIsas()) {
+  for (SimdIsa isa : SupportedSimdIsas()) {
     for (int channels : {1, 2, 5}) {
       ExpectWithinRoundingOfNaive(RandomTrial(70001, channels, 0.3, channels),
                                   4, isa);
@@ -84,16 +84,16 @@ TEST(LagProductIsa, SumsCarryAcrossCacheBlocks) {
   }
 }
 
-TEST(LagProductIsa, CloneStaysWithinBoundOnOffsetData) {
+TEST(SimdIsa, CloneStaysWithinBoundOnOffsetData) {
   // Uncentred data with a large mean: the sums are dominated by the mean
   // and the bound scales with them; the DIP setting's size (N = 9000, four
   // channels, m + 1 = 11 lags).
-  for (LagProductIsa isa : LagProductSupportedIsas()) {
+  for (SimdIsa isa : SupportedSimdIsas()) {
     ExpectWithinRoundingOfNaive(RandomTrial(9000, 4, 1e3, 5), 11, isa);
   }
 }
 
-TEST(LagProductIsa, BoundDetectsAMissingProduct) {
+TEST(SimdIsa, BoundDetectsAMissingProduct) {
   // The tolerance must be far below one product, or a kernel that drops the
   // first or last sample of a lag would pass: with N = 9000 standard normal
   // samples the bound is ~ 9000^2 eps ~ 2e-8 of |x|^T|y| ~ 9000 * 0.8.
@@ -105,36 +105,36 @@ TEST(LagProductIsa, BoundDetectsAMissingProduct) {
   EXPECT_LT(bound, 1e-3 * std::abs(z(0, 0) * z(0, 1)));
 }
 
-TEST(LagProductIsa, DefaultEntryRunsTheActiveClone) {
-  const LagProductIsa active = LagProductActiveIsa();
+TEST(SimdIsa, DefaultEntryRunsTheActiveClone) {
+  const SimdIsa active = ActiveSimdIsa();
   bool listed = false;
-  for (LagProductIsa isa : LagProductSupportedIsas()) listed |= isa == active;
-  EXPECT_TRUE(listed) << LagProductIsaName(active);
+  for (SimdIsa isa : SupportedSimdIsas()) listed |= isa == active;
+  EXPECT_TRUE(listed) << SimdIsaName(active);
   // Same clone, same summation order: bitwise identical.
   const Eigen::MatrixXd z = RandomTrial(777, 5, 0.1, 3);
   EXPECT_TRUE((LagProductSums(z, 7).array() ==
                LagProductSums(z, 7, active).array()).all());
 }
 
-TEST(LagProductIsa, BaselineIsAlwaysSupportedAndNamed) {
-  const auto isas = LagProductSupportedIsas();
+TEST(SimdIsa, BaselineIsAlwaysSupportedAndNamed) {
+  const auto isas = SupportedSimdIsas();
   ASSERT_FALSE(isas.empty());
-  EXPECT_EQ(isas.front(), LagProductIsa::kBaseline);
-  EXPECT_EQ(std::string(LagProductIsaName(LagProductIsa::kBaseline)), "sse2");
-  EXPECT_EQ(std::string(LagProductIsaName(LagProductIsa::kAvx2)), "avx2");
-  EXPECT_EQ(std::string(LagProductIsaName(LagProductIsa::kAvx512)), "avx512");
+  EXPECT_EQ(isas.front(), SimdIsa::kBaseline);
+  EXPECT_EQ(std::string(SimdIsaName(SimdIsa::kBaseline)), "sse2");
+  EXPECT_EQ(std::string(SimdIsaName(SimdIsa::kAvx2)), "avx2");
+  EXPECT_EQ(std::string(SimdIsaName(SimdIsa::kAvx512)), "avx512");
 }
 
-TEST(LagProductIsa, RejectsBadArguments) {
+TEST(SimdIsa, RejectsBadArguments) {
   const Eigen::MatrixXd z = RandomTrial(5, 2, 0.0, 1);
   try {
-    LagProductSums(z, 5, LagProductIsa::kBaseline);
+    LagProductSums(z, 5, SimdIsa::kBaseline);
     FAIL() << "N = 5 samples cannot give lag 5";
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.argument(), "trial");
   }
   try {
-    LagProductSums(z, -1, LagProductIsa::kBaseline);
+    LagProductSums(z, -1, SimdIsa::kBaseline);
     FAIL() << "negative lag";
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.argument(), "max_lag");
