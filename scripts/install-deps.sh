@@ -20,7 +20,8 @@ build_packages=(
 # Tests, benchmarks and the scripts: GoogleTest/benchmark, the sqlite3
 # shell, grpcurl's stand-in (python3-grpcio, grpc-proto), load generator,
 # numpy baselines, headless chromium for the HTML report, nginx-light and
-# python3-yaml for the deployment tests (tests/deploy/).
+# python3-yaml for the deployment tests (tests/deploy/), clang with
+# libFuzzer for the fuzz smoke (scripts/fuzz-smoke.sh).
 test_packages=(
   sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -28,6 +29,7 @@ test_packages=(
   python3-numpy python3-yaml
   chromium
   nginx-light
+  clang libclang-rt-14-dev
 )
 build_only=false; list=false
 for arg in "$@"; do

@@ -11,6 +11,17 @@
 # Each target compiles only the sources it exercises, not the service.
 option(BALANCE_ID_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(NOT BALANCE_ID_FUZZ)
+  # The suite's fuzz smoke: scripts/fuzz-smoke.sh builds these targets in
+  # their own clang build directory and runs each for 15 s on its seeds.
+  # Started first (COST) so that its build overlaps the other tests.
+  find_program(BID_CLANGXX clang++)
+  if(BID_CLANGXX)
+    add_test(NAME fuzz_smoke
+             COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz-smoke.sh ${CMAKE_BINARY_DIR}/fuzz 15)
+    set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 900 COST 10000)
+  else()
+    message(STATUS "clang++ not found: no fuzz_smoke test (scripts/install-deps.sh installs it)")
+  endif()
   return()
 endif()
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
