@@ -82,7 +82,9 @@ IdentifySystemRequest RequestFor(uint32_t seed) {
   Eigen::MatrixXd A(2, 2);
   A << 0.9, 0.1, -0.1, 0.9;
   IdentifySystemRequest r;
-  *r.mutable_recording() = SimulateAr1(A, 3, 3000, seed);
+  // Small (1 x 800 x 2), so that about a thousand misses, each a cache
+  // write, are answered before the kill.
+  *r.mutable_recording() = SimulateAr1(A, 1, 800, seed);
   r.set_estimator(balance::v1::ESTIMATOR_CR);
   r.set_max_lag(10);
   return r;
@@ -150,21 +152,22 @@ TEST(CacheFaultsE2e, KillDuringCacheMissesThenRestartServesExactResults) {
   ASSERT_GT(server.pid, 0);
   ASSERT_GT(server.rest_port, 0);
 
-  // Two gRPC and two REST clients, each sending fresh recordings (distinct
-  // seeds, so every call misses and writes the cache) until the kill.
+  // Four gRPC and four REST clients, each sending fresh recordings
+  // (distinct seeds, so every call misses and writes the cache) until the
+  // kill.
   std::mutex mu;
   std::vector<std::pair<uint32_t, bool>> sent;  // seed, via gRPC
   std::atomic<int> answered{0};
   std::atomic<bool> stop{false};
   std::vector<std::thread> clients;
-  for (int c = 0; c < 4; ++c) {
+  for (int c = 0; c < 8; ++c) {
     clients.emplace_back([&, c] {
       const bool grpc_client = c % 2 == 0;
       auto stub = StubFor(server);
       httplib::Client rest("127.0.0.1", server.rest_port);
       rest.set_read_timeout(20, 0);
       for (uint32_t n = 0; !stop.load(); ++n) {
-        const uint32_t seed = 1000 * (c + 1) + n;
+        const uint32_t seed = 100000 * (c + 1) + n;
         {
           std::lock_guard<std::mutex> lock(mu);
           sent.emplace_back(seed, grpc_client);
@@ -177,15 +180,17 @@ TEST(CacheFaultsE2e, KillDuringCacheMissesThenRestartServesExactResults) {
       }
     });
   }
-  // Kill after at least 12 answered misses plus a random 0-50 ms, so the
-  // server is somewhere between computing, queueing and writing.
+  // Kill after a random 500-1000 answered misses plus a random 0-20 ms, so
+  // the server is somewhere between computing, queueing and writing.
   const uint32_t seed = std::random_device{}();
-  SCOPED_TRACE("kill delay seed " + std::to_string(seed));
-  for (int i = 0; i < 3000 && answered.load() < 12; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  SCOPED_TRACE("kill point seed " + std::to_string(seed));
+  std::mt19937 kill_rng(seed);
+  const int kill_after = 500 + static_cast<int>(kill_rng() % 501);
+  for (int i = 0; i < 6000 && answered.load() < kill_after; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  ASSERT_GE(answered.load(), 12) << "clients got too few answers";
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::mt19937(seed)() % 50));
+  ASSERT_GE(answered.load(), kill_after) << "clients got too few answers";
+  std::this_thread::sleep_for(std::chrono::milliseconds(kill_rng() % 20));
   Stop(server, SIGKILL);
   stop = true;
   for (std::thread& client : clients) client.join();
