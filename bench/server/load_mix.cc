@@ -230,10 +230,13 @@ int main(int argc, char** argv) {
   const std::string rest_host = rest_target.substr(0, colon);
   const int rest_port = std::stoi(rest_target.substr(colon + 1));
 
-  std::printf("cpu: %s; %d workers, %s, %.0f s\n", CpuModel().c_str(), workers,
-              rate > 0 ? ("open loop at " + std::to_string(rate) + " calls/s").c_str()
-                       : "closed loop (saturation)",
-              seconds);
+  if (rate > 0) {
+    std::printf("cpu: %s; %d workers, open loop at %.1f calls/s, %.0f s\n", CpuModel().c_str(),
+                workers, rate, seconds);
+  } else {
+    std::printf("cpu: %s; %d workers, closed loop (saturation), %.0f s\n", CpuModel().c_str(),
+                workers, seconds);
+  }
   std::vector<std::array<Outcome, balance::bench::kKinds>> outcomes(workers);
   std::atomic<long> next_call{0}, completed{0};
   const auto start = Clock::now() + std::chrono::milliseconds(200);

@@ -31,23 +31,9 @@ echo "== 1. saturation, closed loop, ${saturation} s"
   --workers=16 --server-pid=$pid --sample=10 | tee "$tmp/saturation.txt"
 rate=$(sed -nE 's/^total [0-9]+ calls, ([0-9.]+) calls\/s.*/\1/p' "$tmp/saturation.txt")
 echo "== 2. wrk, REST small cached identify, ${saturation} s"
-python3 - "$tmp/body.json" <<'PY'
-import json, math, sys
-x, data = 0.0, []
-for t in range(200):
-    x = 0.8 * x + math.sin(1.7 * t) * 0.1
-    data.append(x)
-json.dump({"recording": {"channelCount": 1, "samplePeriodS": 0.01,
-                         "trials": [{"data": data}]}, "maxLag": 5},
-          open(sys.argv[1], "w"))
-PY
-cat > "$tmp/post.lua" <<LUA
-wrk.method = "POST"
-wrk.headers["Content-Type"] = "application/json"
-local f = io.open("$tmp/body.json", "r")
-wrk.body = f:read("*a")
-f:close()
-LUA
+# shellcheck source=bench/server/small_identify_wrk.sh
+source "$root/bench/server/small_identify_wrk.sh"
+write_small_identify "$tmp"
 wrk -t2 -c32 -d"${saturation}s" --latency -s "$tmp/post.lua" "http://127.0.0.1:$rest/v1:identifySystem" |
   grep -E "Requests/sec|Latency|50%|99%|Non-2xx|Socket errors"
 soak_rate=$(python3 -c "print(round(0.7 * $rate, 1))")

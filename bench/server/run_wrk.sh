@@ -24,24 +24,9 @@ pid=$!
 for _ in $(seq 100); do [ -s "$tmp/ports.json" ] && break; sleep 0.05; done
 port=$(sed -E 's/.*"rest":([0-9]+).*/\1/' "$tmp/ports.json")
 url="http://127.0.0.1:$port"
-# A small identify request: 1 trial x 200 samples x 1 channel.
-python3 - "$tmp/body.json" <<'PY'
-import json, math, sys
-x, data = 0.0, []
-for t in range(200):
-    x = 0.8 * x + math.sin(1.7 * t) * 0.1
-    data.append(round(x, 6))
-json.dump({"recording": {"channelCount": 1, "samplePeriodS": 0.01,
-                         "trials": [{"data": data}]}, "maxLag": 5},
-          open(sys.argv[1], "w"))
-PY
-cat > "$tmp/post.lua" <<LUA
-wrk.method = "POST"
-wrk.headers["Content-Type"] = "application/json"
-local f = io.open("$tmp/body.json", "r")
-wrk.body = f:read("*a")
-f:close()
-LUA
+# shellcheck source=bench/server/small_identify_wrk.sh
+source "$root/bench/server/small_identify_wrk.sh"
+write_small_identify "$tmp"
 curl -s -o /dev/null -H 'Content-Type: application/json' --data @"$tmp/body.json" "$url/v1:identifySystem"
 echo "== access log: $access_log"
 echo "== GET /healthz"; wrk -t2 -c32 -d"${wrk_seconds}"s "$url/healthz" | grep -E "Requests/sec|Latency"
