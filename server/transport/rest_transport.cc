@@ -396,7 +396,16 @@ bool RestTransport::Start(const RestOptions& options, std::string* error) {
     port_ = 0;
     return false;
   }
-  listener_ = std::thread([this] { server_->listen_after_bind(); });
+  listener_ = std::thread([this] {
+    server_->listen_after_bind();
+    listener_done_ = true;
+  });
+  // httplib's stop() does nothing until the listener thread has marked the
+  // server running, so a Stop() right after Start() was lost and its join
+  // waited forever in accept(). Return only once the server runs.
+  while (!server_->is_running() && !listener_done_) {
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
   return true;
 }
 

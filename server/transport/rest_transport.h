@@ -41,6 +41,7 @@ class RestTransport {
   TransportContext* ctx_;
   std::unique_ptr<httplib::Server> server_;
   std::thread listener_;
+  std::atomic<bool> listener_done_{false};  // listen_after_bind returned
   std::atomic<bool> ready_{true};
   std::string openapi_;
   int port_ = 0;

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <future>
 #include <map>
 #include <regex>
 #include <set>
@@ -238,6 +239,26 @@ TEST_F(OpsE2e, DeadlineExceededLeavesTheServerServing) {
 #ifndef BID_SERVER_BINARY
 #define BID_SERVER_BINARY ""
 #endif
+
+// httplib's stop() does nothing until its listener thread has marked the
+// server running: a shutdown right after start used to be lost, and the
+// REST transport's join then waited in accept() for ever (found by the
+// AddressSanitizer build, whose slower thread start widened the window).
+// Start() now returns only once the listener runs. The loop runs in a
+// detached thread so that a hang fails the test instead of stalling it.
+TEST(LifecycleE2e, ShutdownRightAfterStartNeverHangs) {
+  auto done = std::make_shared<std::promise<void>>();
+  std::future<void> finished = done->get_future();
+  std::thread([done] {
+    for (int i = 0; i < 20; ++i) {
+      TempDir dir;
+      TestServer server(TestConfig(dir.path()));
+    }
+    done->set_value();
+  }).detach();
+  ASSERT_EQ(finished.wait_for(std::chrono::seconds(120)), std::future_status::ready)
+      << "a server stopped right after it started did not stop";
+}
 
 TEST(BinaryE2e, HelpListsFlagsAndSigtermDrainsAndExitsZero) {
   const std::string binary = BID_SERVER_BINARY;
