@@ -50,10 +50,10 @@ inline __attribute__((always_inline)) void AddOuter(Columns& acc, V4 u, V4 v) {
   for (int j = 0; j < 4; ++j) acc.c[j] += u * Splat(v, j);
 }
 
-struct Sums {
-  Columns s00{}, s10{}, innovations{};
-  V4 residual{}, first{}, last{};
-};
+// Writes the columns into a column-major 4 x 4 matrix.
+inline __attribute__((always_inline)) void StoreColumns(double* m, const Columns& c) {
+  for (int j = 0; j < 4; ++j) Store(m + 4 * j, c.c[j]);
+}
 
 inline __attribute__((always_inline)) void Pass(const Columns& phi,
                                                 const Columns& a_gain,
@@ -61,7 +61,8 @@ inline __attribute__((always_inline)) void Pass(const Columns& phi,
                                                 const Columns& jgain,
                                                 const Columns& smooth,
                                                 const double* z, long len,
-                                                double* filtered, Sums& out) {
+                                                double* filtered,
+                                                SmootherPassSums4& out) {
   V4 predicted{};
   Columns innovations{};
   for (long t = 0; t < len; ++t) {
@@ -75,7 +76,7 @@ inline __attribute__((always_inline)) void Pass(const Columns& phi,
   V4 d = Load(z + 4 * (len - 1)) - next;
   V4 residual = d * d;
   Columns s00{}, s10{};
-  out.last = next;
+  Store(out.last.data(), next);
   for (long t = len - 2; t >= 0; --t) {
     const V4 xs = Times(smooth, Load(filtered + 4 * t)) + Times(jgain, next);
     AddOuter(s00, xs, xs);
@@ -84,18 +85,18 @@ inline __attribute__((always_inline)) void Pass(const Columns& phi,
     residual += d * d;
     next = xs;
   }
-  out.first = next;
-  out.s00 = s00;
-  out.s10 = s10;
-  out.innovations = innovations;
-  out.residual = residual;
+  Store(out.first.data(), next);
+  StoreColumns(out.s00.data(), s00);
+  StoreColumns(out.s10.data(), s10);
+  StoreColumns(out.innovations.data(), innovations);
+  Store(out.residual.data(), residual);
 }
 
 // One function per instruction set; flatten compiles the inlined pass for
 // the function's target.
 #define BID_SMOOTHER_PASS_CLONE(name, attributes)                        \
   attributes void name(const Columns* m, const double* z, long len,      \
-                       double* filtered, Sums& out) {                    \
+                       double* filtered, SmootherPassSums4& out) {       \
     Pass(m[0], m[1], m[2], m[3], m[4], z, len, filtered, out);           \
   }
 BID_SMOOTHER_PASS_CLONE(PassBaseline, __attribute__((flatten)))
@@ -103,18 +104,6 @@ BID_SMOOTHER_PASS_CLONE(PassAvx2, __attribute__((target("avx2"), flatten)))
 BID_SMOOTHER_PASS_CLONE(PassAvx512,
                         __attribute__((target("avx512f"), flatten)))
 #undef BID_SMOOTHER_PASS_CLONE
-
-Eigen::Matrix4d MatrixOf(const Columns& c) {
-  Eigen::Matrix4d m;
-  for (int j = 0; j < 4; ++j) Store(m.data() + 4 * j, c.c[j]);
-  return m;
-}
-
-Eigen::Vector4d VectorOf(V4 v) {
-  Eigen::Vector4d out;
-  Store(out.data(), v);
-  return out;
-}
 
 }  // namespace
 
@@ -132,7 +121,7 @@ SmootherPassSums4 SmootherPass4(const SmootherGains4& gains,
   const Columns m[5] = {ColumnsOf(gains.phi), ColumnsOf(gains.a_gain),
                         ColumnsOf(gains.gain), ColumnsOf(gains.jgain),
                         ColumnsOf(gains.smooth)};
-  Sums sums;
+  SmootherPassSums4 sums;
   const long len = static_cast<long>(z.cols());
   switch (isa) {
     case SimdIsa::kBaseline:
@@ -145,14 +134,7 @@ SmootherPassSums4 SmootherPass4(const SmootherGains4& gains,
       PassAvx512(m, z.data(), len, filtered.data(), sums);
       break;
   }
-  SmootherPassSums4 out;
-  out.s00 = MatrixOf(sums.s00);
-  out.s10 = MatrixOf(sums.s10);
-  out.innovations = MatrixOf(sums.innovations);
-  out.residual = VectorOf(sums.residual);
-  out.first = VectorOf(sums.first);
-  out.last = VectorOf(sums.last);
-  return out;
+  return sums;
 }
 
 }  // namespace balance::identification
