@@ -1,12 +1,8 @@
 # libFuzzer targets (clang only, off by default so the README build is
-# unchanged). Build them in a separate directory with every object
-# instrumented:
-#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja \
-#     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBALANCE_ID_FUZZ=ON \
-#     -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
-#   nice -n 10 cmake --build build-fuzz -j2 --target balance_id_fuzz
-# and run one, e.g.
-#   build-fuzz/tests/fuzz/json_decode_fuzz -max_total_time=300 tests/fuzz/corpus/json_decode
+# unchanged). scripts/fuzz-smoke.sh configures and builds them in their own
+# directory with every object instrumented (the flags are there) and runs
+# each briefly; after it, run one for longer, e.g.
+#   build/fuzz/tests/fuzz/json_decode_fuzz -max_total_time=300 tests/fuzz/corpus/json_decode
 # (docs/RELIABILITY.md lists every target and what the runs found).
 # Each target compiles only the sources it exercises, not the service.
 option(BALANCE_ID_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
